@@ -29,11 +29,13 @@
 pub mod camera;
 pub mod encode;
 mod eyes;
+mod fill;
 pub mod font;
 pub mod light;
 mod line;
 pub mod overlay;
 mod raster;
+mod spans;
 pub mod testface;
 pub mod texture;
 mod wire;
@@ -42,13 +44,13 @@ pub use camera::{Camera, Framing, Projection};
 pub use encode::{EncodeError, FrameEncoder, ImageFormat};
 pub use light::{Light, Lighting, Material};
 pub use overlay::{draw_feature_points, OverlayError};
-pub use texture::{Texture, TextureError};
+pub use texture::{MipLevel, Texture, TextureError};
 
 use crate::face::FaceModel;
 use crate::pose::PosedFace;
 use camera::ViewTransform;
 use glam::{Vec2, Vec3};
-use raster::{screen_area2, DepthSpan, FlatSpan, GouraudSpan, Target, TexturedSpan};
+use raster::Target;
 use std::str::FromStr;
 use std::sync::Arc;
 
@@ -354,56 +356,14 @@ impl Renderer {
             height,
         };
         let verts = &self.verts;
-        let n = verts.len();
+        let (tris, cull) = (&model.triangles[..], opts.cull_back_faces);
         match opts.mode {
-            RenderMode::Wireframe => {
-                if opts.hidden_lines {
-                    for tri in &model.triangles {
-                        if let Some([a, b, c]) = fetch(verts, n, tri) {
-                            let p = [[a.x, a.y], [b.x, b.y], [c.x, c.y]];
-                            if opts.cull_back_faces && screen_area2(p) >= 0.0 {
-                                continue;
-                            }
-                            raster::triangle(&mut target, p, [[a.q], [b.q], [c.q]], &DepthSpan);
-                        }
-                    }
-                }
-            }
+            RenderMode::Wireframe if opts.hidden_lines => fill::depth(&mut target, tris, verts, cull),
+            RenderMode::Wireframe => {}
             RenderMode::Flat => {
-                for tri in &model.triangles {
-                    if let Some([a, b, c]) = fetch(verts, n, tri) {
-                        let p = [[a.x, a.y], [b.x, b.y], [c.x, c.y]];
-                        let front = screen_area2(p) < 0.0;
-                        if opts.cull_back_faces && !front {
-                            continue;
-                        }
-                        let nrm = (b.view - a.view)
-                            .cross(c.view - a.view)
-                            .normalize_or(Vec3::Z);
-                        let nrm = if front { nrm } else { -nrm };
-                        let c3 = to_rgb8(opts.lighting.shade(nrm, &opts.material));
-                        let flat = FlatSpan([c3[0], c3[1], c3[2], 255]);
-                        raster::triangle(&mut target, p, [[a.q], [b.q], [c.q]], &flat);
-                    }
-                }
+                fill::flat(&mut target, tris, verts, cull, &opts.lighting, &opts.material)
             }
-            RenderMode::Gouraud => {
-                for tri in &model.triangles {
-                    if let Some([a, b, c]) = fetch(verts, n, tri) {
-                        let p = [[a.x, a.y], [b.x, b.y], [c.x, c.y]];
-                        let front = screen_area2(p) < 0.0;
-                        if opts.cull_back_faces && !front {
-                            continue;
-                        }
-                        let col = |v: &ScreenVertex| if front { v.front } else { v.back };
-                        let attr = [a, b, c].map(|v| {
-                            let c = col(v);
-                            [v.q, c[0], c[1], c[2]]
-                        });
-                        raster::triangle(&mut target, p, attr, &GouraudSpan);
-                    }
-                }
-            }
+            RenderMode::Gouraud => fill::gouraud(&mut target, tris, verts, cull),
             RenderMode::Textured => {
                 let fallback;
                 let tex: &Texture = match &opts.texture {
@@ -417,30 +377,7 @@ impl Renderer {
                     Some(uv) => uv,
                     None => &self.cache.default_uvs,
                 };
-                let shader = TexturedSpan(tex);
-                for tri in &model.triangles {
-                    if let Some([a, b, c]) = fetch(verts, n.min(uvs.len()), tri) {
-                        let p = [[a.x, a.y], [b.x, b.y], [c.x, c.y]];
-                        let front = screen_area2(p) < 0.0;
-                        if opts.cull_back_faces && !front {
-                            continue;
-                        }
-                        let attr = [(a, tri[0]), (b, tri[1]), (c, tri[2])].map(|(v, i)| {
-                            let uv = uvs[i as usize];
-                            let l = if front { v.front } else { v.back };
-                            [
-                                v.q,
-                                uv.x * v.w_inv,
-                                uv.y * v.w_inv,
-                                v.w_inv,
-                                l[0],
-                                l[1],
-                                l[2],
-                            ]
-                        });
-                        raster::triangle(&mut target, p, attr, &shader);
-                    }
-                }
+                fill::textured(&mut target, tris, verts, uvs, cull, tex);
             }
         }
 
@@ -475,17 +412,7 @@ impl Renderer {
                     facing: true,
                 });
             }
-            let ev = &self.eye_verts;
-            for tri in &self.eye_mesh.triangles {
-                if let Some([a, b, c]) = fetch(ev, ev.len(), tri) {
-                    let p = [[a.x, a.y], [b.x, b.y], [c.x, c.y]];
-                    if screen_area2(p) >= 0.0 {
-                        continue;
-                    }
-                    let attr = [a, b, c].map(|v| [v.q, v.front[0], v.front[1], v.front[2]]);
-                    raster::triangle(&mut target, p, attr, &GouraudSpan);
-                }
-            }
+            fill::gouraud(&mut target, &self.eye_mesh.triangles, &self.eye_verts, true);
         }
 
         let mut canvas = line::Canvas {
@@ -662,17 +589,6 @@ fn clear(rgba: &mut [u8], width: usize, colour: [u8; 4]) {
     }
 }
 
-/// The three screen vertices of a triangle, if all its indices are below `n`.
-#[inline]
-fn fetch<'a>(verts: &'a [ScreenVertex], n: usize, tri: &[u32; 3]) -> Option<[&'a ScreenVertex; 3]> {
-    let [i, j, k] = tri.map(|i| i as usize);
-    if i < n && j < n && k < n {
-        Some([&verts[i], &verts[j], &verts[k]])
-    } else {
-        None
-    }
-}
-
 /// Linear 0–1 colour → 0–255 floats, clamped.
 #[inline]
 fn to_rgb(c: Vec3) -> [f32; 3] {
@@ -691,10 +607,11 @@ fn rgba8(c: Vec3) -> [u8; 4] {
     [c[0], c[1], c[2], 255]
 }
 
-/// Lighting factor for texture modulation: 256 = unchanged texel (the most:
-/// a lit texel never gets brighter than the photo).
+/// Lighting factor for texture modulation: 256 = unchanged texel; at most
+/// 255.5, whose integer part 255 leaves a texel unchanged but for rounding
+/// (a lit texel never gets brighter than the photo).
 #[inline]
 fn light_factor(c: Vec3) -> [f32; 3] {
-    let c = c.clamp(Vec3::ZERO, Vec3::ONE) * 255.9;
+    let c = c.clamp(Vec3::ZERO, Vec3::ONE) * 255.5;
     [c.x, c.y, c.z]
 }

@@ -2,16 +2,21 @@
 //! edge rule (a pixel belongs to a triangle when its centre is at or right of
 //! the left edge and left of the right edge, rows likewise), so triangles that
 //! share an edge neither overlap nor leave cracks. Attributes are plane
-//! equations in screen space stepped per pixel; depth `q` grows toward the
-//! viewer and is tested against an `f32` depth buffer.
+//! equations in screen space; depth `q` grows toward the viewer and is tested
+//! against an epoch-tagged 24-bit depth buffer.
 //!
-//! Spans are written straight into the RGBA byte buffer, row by row, without
-//! bounds checks in the inner loops (slices are cut per span). Perspective
-//! correctness comes from interpolating `u/w`, `v/w` and `1/w` (the camera gives
-//! `q = 1/w` in perspective). This module knows nothing about faces or lighting.
-
-use super::camera::DEPTH_MAX;
-use super::texture::Texture;
+//! Two entry points share the edge walk:
+//! - [`triangle_fixed`] sets up every attribute once per triangle as a
+//!   fixed-point plane, so a span costs a few integer multiply-adds. When the
+//!   triangle is too thin for the plane to be trusted to stay in the shader's
+//!   range at its pixel centres (float error on steep gradients), it falls back
+//!   to per-span values clamped at both ends.
+//! - [`triangle`] hands `f32` attributes and their x gradient to the span
+//!   (the perspective-correct textured path divides per span piece).
+//!
+//! Spans are written straight into the RGBA byte buffer, row by row, and the
+//! shaders themselves live in `spans`. This module knows nothing about faces
+//! or lighting.
 
 /// The colour and depth buffers a frame is drawn into.
 ///
@@ -29,10 +34,22 @@ pub(crate) struct Target<'a> {
     pub height: usize,
 }
 
-/// What a span of pixels does with its interpolated attributes; `a[0]` is
-/// always the depth `q` (0..=2²⁴−1) and `epoch` the tag to OR into it.
+/// What a span of pixels does with `f32` attributes; `a[0]` is always the
+/// depth `q` (0..=2²⁴−1), `da` the change per pixel, `epoch` the tag to OR
+/// into stored depths.
 pub(crate) trait SpanShader<const N: usize> {
     fn span(&self, rgba: &mut [u8], depth: &mut [u32], epoch: u32, a: [f32; N], da: [f32; N]);
+}
+
+/// What a span of pixels does with fixed-point attributes: `start` at the
+/// first pixel and `step` per pixel, each attribute `k` being its value times
+/// `SCALE[k]`. The rasterizer guarantees that the value at every pixel of the
+/// span lies within `range()[k]` (lo inclusive, hi exclusive). Attribute 0 is
+/// the depth `q`.
+pub(crate) trait FixedShader<const N: usize> {
+    const SCALE: [f32; N];
+    fn range(&self) -> [(f32, f32); N];
+    fn span(&self, rgba: &mut [u8], depth: &mut [u32], epoch: u32, start: [i32; N], step: [i32; N]);
 }
 
 /// `x.ceil()` without a libm call (the crate builds for baseline x86-64,
@@ -58,6 +75,28 @@ pub(crate) fn floor_fast(x: f32) -> f32 {
     }
 }
 
+/// `v` rounded to the nearest integer, for |v| < 2³¹, without the checks of a
+/// saturating `as` cast (adding 1.5·2⁵² leaves the integer in the low bits
+/// of the double). Non-finite input gives an unspecified value, never UB.
+#[inline(always)]
+pub(crate) fn round_i32(v: f32) -> i32 {
+    (v as f64 + 6_755_399_441_055_744.0).to_bits() as i32
+}
+
+/// A value clamped to `[lo, hi]`, NaN to `lo`.
+#[inline(always)]
+pub(crate) fn clamp_or_lo(v: f32, lo: f32, hi: f32) -> f32 {
+    if v >= lo {
+        if v > hi {
+            hi
+        } else {
+            v
+        }
+    } else {
+        lo
+    }
+}
+
 /// Signed doubled area in screen space (y down): negative for a triangle that
 /// is counter-clockwise as seen by the viewer, i.e. front-facing.
 #[inline]
@@ -80,12 +119,14 @@ struct Edge {
 }
 
 impl Edge {
+    #[inline(always)]
     fn new(a: [f32; 2], b: [f32; 2], first_row: i32) -> Edge {
-        let slope = ((b[0] - a[0]) as f64 / (b[1] - a[1]) as f64).clamp(-1e6, 1e6);
+        // |coordinates| < MAX_COORD, so only the slope needs a bound.
+        let slope = clamp_f64((b[0] - a[0]) as f64 / (b[1] - a[1]) as f64, 1e6);
         let x = a[0] as f64 - 0.5 + (first_row as f64 + 0.5 - a[1] as f64) * slope;
         const ONE: f64 = 4_294_967_296.0;
         Edge {
-            x: (x.clamp(-1e6, 1e6) * ONE) as i64,
+            x: (clamp_f64(x, 1e6) * ONE) as i64,
             step: (slope * ONE) as i64,
         }
     }
@@ -97,6 +138,18 @@ impl Edge {
     }
 }
 
+/// `v` clamped to ±`m` with plain comparisons (NaN passes; the casts after it
+/// turn NaN into 0).
+#[inline(always)]
+fn clamp_f64(v: f64, m: f64) -> f64 {
+    let v = if v < -m { -m } else { v };
+    if v > m {
+        m
+    } else {
+        v
+    }
+}
+
 /// `ceil(v − 0.5)` as an integer: the first pixel row or column whose
 /// centre is at or after `v`.
 #[inline(always)]
@@ -104,99 +157,88 @@ fn first_centre(v: f32) -> i32 {
     ceil_fast(v - 0.5) as i32
 }
 
-/// Rasterizes one triangle with `N` attributes per vertex.
-#[inline]
-pub(crate) fn triangle<const N: usize, S: SpanShader<N>>(
-    t: &mut Target<'_>,
-    p: [[f32; 2]; 3],
-    attr: [[f32; N]; 3],
-    shader: &S,
-) {
+/// A triangle ready to walk: vertices sorted by y and its rows on screen.
+struct Rows {
+    top: [f32; 2],
+    mid: [f32; 2],
+    bot: [f32; 2],
+    area2: f32,
+    start: i32,
+    mid_row: i32,
+    end: i32,
+}
+
+/// Sorts the triangle and finds its rows; `None` when it covers no row
+/// centre, is degenerate or has wild coordinates.
+#[inline(always)]
+fn rows(p: [[f32; 2]; 3], height: usize) -> Option<Rows> {
     let area2 = screen_area2(p);
     if area2 == 0.0 || !area2.is_finite() {
-        return;
+        return None;
     }
-    if p.iter()
-        .flatten()
-        .any(|c| c.is_nan() || c.abs() >= MAX_COORD)
-    {
-        return;
+    if p.iter().flatten().any(|c| !(c.abs() < MAX_COORD)) {
+        return None;
     }
-    // Sort by y for the scanline walk.
-    let mut idx = [0usize, 1, 2];
-    if p[idx[1]][1] < p[idx[0]][1] {
-        idx.swap(0, 1);
+    let [mut top, mut mid, mut bot] = p;
+    if mid[1] < top[1] {
+        std::mem::swap(&mut top, &mut mid);
     }
-    if p[idx[2]][1] < p[idx[1]][1] {
-        idx.swap(1, 2);
+    if bot[1] < mid[1] {
+        std::mem::swap(&mut mid, &mut bot);
     }
-    if p[idx[1]][1] < p[idx[0]][1] {
-        idx.swap(0, 1);
+    if mid[1] < top[1] {
+        std::mem::swap(&mut top, &mut mid);
     }
-    let [top, mid, bot] = [p[idx[0]], p[idx[1]], p[idx[2]]];
-    let height = t.height as i32;
-    let row_start = first_centre(top[1]).max(0);
-    let row_mid = first_centre(mid[1]).clamp(row_start, height);
-    let row_end = first_centre(bot[1]).min(height);
-    if row_start >= row_end {
-        return;
-    }
+    let height = height as i32;
+    let start = first_centre(top[1]).max(0);
+    let mid_row = first_centre(mid[1]).clamp(start, height);
+    let end = first_centre(bot[1]).min(height);
+    (start < end).then_some(Rows {
+        top,
+        mid,
+        bot,
+        area2,
+        start,
+        mid_row,
+        end,
+    })
+}
 
-    // Attribute planes: a(x, y) = c + dadx·x + dady·y at pixel centres
-    // (x + 0.5, y + 0.5) for integer column x and row y.
-    let (x0, y0) = (p[0][0], p[0][1]);
-    let (e1x, e1y) = (p[1][0] - x0, p[1][1] - y0);
-    let (e2x, e2y) = (p[2][0] - x0, p[2][1] - y0);
-    let inv = 1.0 / area2;
-    let mut dadx = [0.0f32; N];
-    let mut dady = [0.0f32; N];
-    let mut c = [0.0f32; N];
-    for k in 0..N {
-        let d1 = attr[1][k] - attr[0][k];
-        let d2 = attr[2][k] - attr[0][k];
-        dadx[k] = (d1 * e2y - d2 * e1y) * inv;
-        dady[k] = (d2 * e1x - d1 * e2x) * inv;
-        c[k] = attr[0][k] + dadx[k] * (0.5 - x0) + dady[k] * (0.5 - y0);
-    }
-
-    let width = t.width;
-    let long_slope = (bot[0] - top[0]) / (bot[1] - top[1]);
-    let mid_left = mid[0] < top[0] + (mid[1] - top[1]) * long_slope;
-    let mut long = Edge::new(top, bot, row_start);
-    let halves = [
-        (top, mid, row_start, row_mid),
-        (mid, bot, row_mid.max(row_start), row_end),
-    ];
-    for (a, b, from, to) in halves {
+/// Calls `span(rgba, depth, row, first_column)` for every non-empty span of
+/// the triangle within the target, top to bottom, and marks it dirty.
+#[inline(always)]
+fn walk(t: &mut Target<'_>, r: &Rows, mut span: impl FnMut(&mut [u8], &mut [u32], i32, usize)) {
+    let width = t.width as i64;
+    let long_slope = (r.bot[0] - r.top[0]) / (r.bot[1] - r.top[1]);
+    let mid_left = r.mid[0] < r.top[0] + (r.mid[1] - r.top[1]) * long_slope;
+    let mut long = Edge::new(r.top, r.bot, r.start);
+    for (a, b, from, to) in [
+        (r.top, r.mid, r.start, r.mid_row),
+        (r.mid, r.bot, r.mid_row, r.end),
+    ] {
         if from >= to {
             continue;
         }
         let mut short = Edge::new(a, b, from);
         for row in from..to {
-            let (l, r) = if mid_left {
+            let (l, rr) = if mid_left {
                 (short.column(), long.column())
             } else {
                 (long.column(), short.column())
             };
-            let xs = l.clamp(0, width as i64) as usize;
-            let xe = r.clamp(0, width as i64) as usize;
+            let xs = l.clamp(0, width) as usize;
+            let xe = rr.clamp(0, width) as usize;
             if xs < xe {
-                let mut a = [0.0f32; N];
-                let (fx, fy) = (xs as f32, row as f32);
-                for k in 0..N {
-                    a[k] = c[k] + dadx[k] * fx + dady[k] * fy;
-                }
-                let row = row as usize;
-                let dirty = &mut t.dirty[row];
+                let y = row as usize;
+                let dirty = &mut t.dirty[y];
                 dirty[0] = dirty[0].min(xs as u32);
                 dirty[1] = dirty[1].max(xe as u32);
-                let base = row * width;
-                shader.span(
+                let base = y * t.width;
+                span(
                     &mut t.rgba[(base + xs) * 4..(base + xe) * 4],
                     &mut t.depth[base + xs..base + xe],
-                    t.epoch,
-                    a,
-                    dadx,
+                    row,
+                    xs,
                 );
             }
             short.x += short.step;
@@ -205,246 +247,152 @@ pub(crate) fn triangle<const N: usize, S: SpanShader<N>>(
     }
 }
 
-/// 16.16 fixed point for colour and light channels.
-const FIX: f32 = 65536.0;
-
-/// Fractional bits of the fixed-point depth stepped across a span.
-const DEPTH_FRAC: i32 = 7;
-
-/// `v` rounded to the nearest integer, for |v| < 2³¹, without the checks of a
-/// saturating `as` cast (adding 1.5·2⁵² leaves the integer in the low bits
-/// of the double). Non-finite input gives an unspecified value, never UB.
-#[inline(always)]
-pub(crate) fn round_i32(v: f32) -> i32 {
-    (v as f64 + 6_755_399_441_055_744.0).to_bits() as i32
+/// Attribute planes a(x, y) = c + dx·(x − ax) + dy·(y − ay) over integer
+/// pixel coordinates (the pixel centre of column x is x + 0.5), anchored at a
+/// pixel near the triangle so that values stay small in fixed point.
+struct Planes<const N: usize> {
+    c: [f32; N],
+    dx: [f32; N],
+    dy: [f32; N],
+    ax: i32,
+    ay: i32,
 }
 
-/// Fixed-point start and step of one attribute over a span of `n` pixels,
-/// with both ends clamped to `[lo, hi]` so that stepping never leaves the
-/// range (thin triangles have steep gradients, and a pixel centre a hair
-/// outside one would otherwise overshoot).
 #[inline(always)]
-fn span_fixed(
-    a: f32,
-    da: f32,
-    last: f32,
-    inv_last: f32,
-    lo: f32,
-    hi: f32,
-    scale: f32,
-) -> (i32, i32) {
-    let start = clamp_plain(a, lo, hi);
-    let end = clamp_plain(a + da * last, lo, hi);
-    let step = (end - start) * inv_last;
-    (round_i32(start * scale), round_i32(step * scale))
+fn planes<const N: usize>(p: [[f32; 2]; 3], r: &Rows, attr: &[[f32; N]; 3]) -> Planes<N> {
+    let (x0, y0) = (p[0][0], p[0][1]);
+    let (e1x, e1y) = (p[1][0] - x0, p[1][1] - y0);
+    let (e2x, e2y) = (p[2][0] - x0, p[2][1] - y0);
+    let inv = 1.0 / r.area2;
+    let (ax, ay) = (r.top[0] as i32, r.start);
+    let (ox, oy) = (ax as f32 + 0.5 - x0, ay as f32 + 0.5 - y0);
+    let mut pl = Planes {
+        c: [0.0; N],
+        dx: [0.0; N],
+        dy: [0.0; N],
+        ax,
+        ay,
+    };
+    for k in 0..N {
+        let d1 = attr[1][k] - attr[0][k];
+        let d2 = attr[2][k] - attr[0][k];
+        pl.dx[k] = (d1 * e2y - d2 * e1y) * inv;
+        pl.dy[k] = (d2 * e1x - d1 * e2x) * inv;
+        pl.c[k] = attr[0][k] + pl.dx[k] * ox + pl.dy[k] * oy;
+    }
+    pl
 }
 
-/// Clamp with plain comparisons (two instructions; `f32::clamp`, `max` and
-/// `min` add NaN handling that costs more than the rest of a span's setup).
-#[inline(always)]
-fn clamp_plain(v: f32, lo: f32, hi: f32) -> f32 {
-    let v = if v < lo { lo } else { v };
-    if v > hi {
-        hi
+/// Rasterizes one triangle with `N` `f32` attributes per vertex.
+#[inline]
+pub(crate) fn triangle<const N: usize, S: SpanShader<N>>(
+    t: &mut Target<'_>,
+    p: [[f32; 2]; 3],
+    attr: [[f32; N]; 3],
+    shader: &S,
+) {
+    let Some(r) = rows(p, t.height) else {
+        return;
+    };
+    let pl = planes(p, &r, &attr);
+    let epoch = t.epoch;
+    walk(t, &r, |rgba, depth, row, xs| {
+        let (fx, fy) = ((xs as i32 - pl.ax) as f32, (row - pl.ay) as f32);
+        let mut a = [0.0f32; N];
+        for k in 0..N {
+            a[k] = pl.c[k] + pl.dx[k] * fx + pl.dy[k] * fy;
+        }
+        shader.span(rgba, depth, epoch, a, pl.dx);
+    });
+}
+
+/// How far (pixels) a drawn pixel centre may be taken to lie outside the
+/// exact triangle, for the range check of [`triangle_fixed`]. The edge walk
+/// is exact to ~10⁻⁶ px; this leaves a wide margin.
+const CENTRE_SLACK: f32 = 1.0 / 64.0;
+
+/// Rasterizes one triangle with `N` attributes stepped in fixed point.
+#[inline]
+pub(crate) fn triangle_fixed<const N: usize, S: FixedShader<N>>(
+    t: &mut Target<'_>,
+    p: [[f32; 2]; 3],
+    attr: [[f32; N]; 3],
+    shader: &S,
+) {
+    let Some(r) = rows(p, t.height) else {
+        return;
+    };
+    let pl = planes(p, &r, &attr);
+    let epoch = t.epoch;
+    // Trust the plane when every vertex value, widened by what float error
+    // and pixel-centre slack can add, stays inside the shader's range.
+    let ext = [r.top, r.mid, r.bot]
+        .iter()
+        .flat_map(|v| [(v[0] - r.top[0]).abs(), v[1] - r.top[1]])
+        .fold(1.0f32, |m, v| if v > m { v } else { m });
+    let range = shader.range();
+    let mut trusted = true;
+    let mut step = [0i32; N];
+    let mut base = [0i32; N];
+    let mut dyf = [0i32; N];
+    for k in 0..N {
+        let (lo, hi) = range[k];
+        let vs = [attr[0][k], attr[1][k], attr[2][k]];
+        let vmin = vs[0].min(vs[1]).min(vs[2]);
+        let vmax = vs[0].max(vs[1]).max(vs[2]);
+        let spread = vmax - vmin;
+        let grad = pl.dx[k].abs() + pl.dy[k].abs();
+        // Gradient rounding (relative to the attribute's spread over the
+        // triangle's size), pixel-centre slack, and fixed-point stepping.
+        let tol = grad * CENTRE_SLACK
+            + 4e-6 * spread * ext * ext / r.area2.abs()
+            + 4.0 * ext / S::SCALE[k];
+        trusted &= vmin - tol >= lo && vmax + tol < hi;
+        step[k] = round_i32(pl.dx[k] * S::SCALE[k]);
+        base[k] = round_i32(pl.c[k] * S::SCALE[k]);
+        dyf[k] = round_i32(pl.dy[k] * S::SCALE[k]);
+    }
+    if trusted {
+        walk(t, &r, |rgba, depth, row, xs| {
+            let (fx, fy) = (xs as i32 - pl.ax, row - pl.ay);
+            let mut start = [0i32; N];
+            for k in 0..N {
+                start[k] = base[k]
+                    .wrapping_add(step[k].wrapping_mul(fx))
+                    .wrapping_add(dyf[k].wrapping_mul(fy));
+            }
+            shader.span(rgba, depth, epoch, start, step);
+        });
     } else {
-        v
-    }
-}
-
-/// Span length helpers: index of the last pixel and its reciprocal.
-#[inline(always)]
-fn span_len(n: usize) -> (f32, f32) {
-    let last = n.saturating_sub(1) as f32;
-    (last, if last > 0.0 { 1.0 / last } else { 0.0 })
-}
-
-/// Depth range inside spans, in buffer units (a margin for step rounding).
-const DEPTH_LO: f32 = 1.0;
-const DEPTH_HI: f32 = DEPTH_MAX - 16.0;
-
-/// Colour range inside spans: half a step inside 0–255 so that rounding
-/// never wraps a channel.
-const COLOUR_LO: f32 = 0.25;
-const COLOUR_HI: f32 = 255.5;
-
-#[inline(always)]
-fn depth_fixed(q: f32, dq: f32, last: f32, inv_last: f32) -> (i32, i32) {
-    span_fixed(
-        q,
-        dq,
-        last,
-        inv_last,
-        DEPTH_LO,
-        DEPTH_HI,
-        (1 << DEPTH_FRAC) as f32,
-    )
-}
-
-/// A fixed-point depth as the epoch-tagged value stored in the buffer.
-#[inline(always)]
-fn tagged(q: i32, epoch: u32) -> u32 {
-    (q >> DEPTH_FRAC) as u32 | epoch
-}
-
-/// A 16.16 channel as a byte (in range by construction).
-#[inline(always)]
-fn channel(v: i32) -> u8 {
-    (v >> 16) as u8
-}
-
-/// Per-vertex colour (0–255 per channel), interpolated: Gouraud shading.
-pub(crate) struct GouraudSpan;
-
-impl SpanShader<4> for GouraudSpan {
-    #[inline]
-    fn span(&self, rgba: &mut [u8], depth: &mut [u32], epoch: u32, a: [f32; 4], da: [f32; 4]) {
-        let (last, inv) = span_len(depth.len());
-        let (mut q, dq) = depth_fixed(a[0], da[0], last, inv);
-        let ch = |k: usize| span_fixed(a[k], da[k], last, inv, COLOUR_LO, COLOUR_HI, FIX);
-        let [(mut r, dr), (mut g, dg), (mut b, db)] = [ch(1), ch(2), ch(3)];
-        for (px, d) in rgba.chunks_exact_mut(4).zip(depth.iter_mut()) {
-            let z = tagged(q, epoch);
-            if z > *d {
-                *d = z;
-                px.copy_from_slice(&[channel(r), channel(g), channel(b), 255]);
+        // Values clamped at both ends of each span, stepped between them.
+        walk(t, &r, |rgba, depth, row, xs| {
+            let (fx, fy) = ((xs as i32 - pl.ax) as f32, (row - pl.ay) as f32);
+            let last = depth.len().saturating_sub(1) as f32;
+            let inv_last = if last > 0.0 { 1.0 / last } else { 0.0 };
+            let mut start = [0i32; N];
+            let mut step = [0i32; N];
+            for k in 0..N {
+                let (lo, hi) = range[k];
+                // Keep rounding steps inside the half-open range.
+                let lo = lo + 2.0 / S::SCALE[k];
+                let hi = hi - (hi - lo).max(1.0) * 1e-6 - 2.0 / S::SCALE[k];
+                let a = pl.c[k] + pl.dx[k] * fx + pl.dy[k] * fy;
+                let s = clamp_or_lo(a, lo, hi);
+                let e = clamp_or_lo(a + pl.dx[k] * last, lo, hi);
+                // Round the step toward the start so the end is not passed.
+                let d = (e - s) * inv_last * S::SCALE[k];
+                start[k] = round_i32(s * S::SCALE[k]);
+                step[k] = d as i32;
             }
-            q = q.wrapping_add(dq);
-            r = r.wrapping_add(dr);
-            g = g.wrapping_add(dg);
-            b = b.wrapping_add(db);
-        }
+            shader.span(rgba, depth, epoch, start, step);
+        });
     }
 }
-
-/// One colour for the whole triangle: flat shading.
-pub(crate) struct FlatSpan(pub [u8; 4]);
-
-impl SpanShader<1> for FlatSpan {
-    #[inline]
-    fn span(&self, rgba: &mut [u8], depth: &mut [u32], epoch: u32, a: [f32; 1], da: [f32; 1]) {
-        let (last, inv) = span_len(depth.len());
-        let (mut q, dq) = depth_fixed(a[0], da[0], last, inv);
-        for (px, d) in rgba.chunks_exact_mut(4).zip(depth.iter_mut()) {
-            let z = tagged(q, epoch);
-            if z > *d {
-                *d = z;
-                px.copy_from_slice(&self.0);
-            }
-            q = q.wrapping_add(dq);
-        }
-    }
-}
-
-/// Depth only (hidden-line pass of the wireframe mode).
-pub(crate) struct DepthSpan;
-
-impl SpanShader<1> for DepthSpan {
-    #[inline]
-    fn span(&self, _rgba: &mut [u8], depth: &mut [u32], epoch: u32, a: [f32; 1], da: [f32; 1]) {
-        let (last, inv) = span_len(depth.len());
-        let (mut q, dq) = depth_fixed(a[0], da[0], last, inv);
-        for d in depth.iter_mut() {
-            let z = tagged(q, epoch);
-            if z > *d {
-                *d = z;
-            }
-            q = q.wrapping_add(dq);
-        }
-    }
-}
-
-/// Texture × lighting. Attributes: q, u/w, v/w, 1/w, and the light factor
-/// per channel (256 = 1). Texture coordinates are perspective-correct at the
-/// ends of every piece of at most [`TEX_PIECE`] pixels and stepped linearly in
-/// texel fixed point between them (a span is one triangle's row, so the
-/// error is far below a texel), which keeps divisions and float-to-int
-/// conversions out of the per-pixel loop.
-pub(crate) struct TexturedSpan<'t>(pub &'t Texture);
-
-/// Pixels between exact (perspective-divided) texture coordinates.
-pub(crate) const TEX_PIECE: usize = 16;
-
-/// A value clamped to `[lo, hi]`, NaN to `lo`.
-#[inline(always)]
-fn clamp_or_lo(v: f32, lo: f32, hi: f32) -> f32 {
-    if v >= lo {
-        if v > hi {
-            hi
-        } else {
-            v
-        }
-    } else {
-        lo
-    }
-}
-
-impl SpanShader<7> for TexturedSpan<'_> {
-    #[inline]
-    fn span(&self, rgba: &mut [u8], depth: &mut [u32], epoch: u32, a: [f32; 7], da: [f32; 7]) {
-        let (last, inv) = span_len(depth.len());
-        let (mut q, dq) = depth_fixed(a[0], da[0], last, inv);
-        // Light factors (256 = 1, at most 1) in 16.16 fixed point; the texel
-        // byte times the factor's integer part, shifted by 8, is the output.
-        let lf = |k: usize| span_fixed(a[k], da[k], last, inv, 0.0, 255.9, FIX);
-        let [(mut lr, dlr), (mut lg, dlg), (mut lb, dlb)] = [lf(4), lf(5), lf(6)];
-        let tex = self.0;
-        let (max_x, max_y) = tex.max_fixed();
-        // A margin inside the texture for the rounding of the steps (less in
-        // a texture only a texel or two wide, where the range is tiny).
-        let (max_x, max_y) = (max_x as f32, max_y as f32);
-        let margin_x = (2.0 * TEX_PIECE as f32).min(0.5 * max_x);
-        let margin_y = (2.0 * TEX_PIECE as f32).min(0.5 * max_y);
-        let (hi_x, hi_y) = (max_x - margin_x, max_y - margin_y);
-        let (tw, th) = (tex.width() as f32 * 256.0, tex.height() as f32 * 256.0);
-        // Texel position (24.8, as f32) of the pixel `k` steps into the span.
-        let texel_at = |k: f32| {
-            let w = 1.0 / (a[3] + da[3] * k);
-            let u = (a[1] + da[1] * k) * w;
-            let v = (a[2] + da[2] * k) * w;
-            (
-                clamp_or_lo(u * tw - 128.0, margin_x, hi_x),
-                clamp_or_lo((1.0 - v) * th - 128.0, margin_y, hi_y),
-            )
-        };
-        let pieces = rgba
-            .chunks_mut(4 * TEX_PIECE)
-            .zip(depth.chunks_mut(TEX_PIECE));
-        let mut k0 = 0.0f32;
-        let mut start = texel_at(0.0);
-        for (rgba, depth) in pieces {
-            let m = depth.len() as f32;
-            let end = texel_at(k0 + m - 1.0);
-            let inv_m = if m > 1.0 { 1.0 / (m - 1.0) } else { 0.0 };
-            let (mut ix, mut iy) = (round_i32(start.0), round_i32(start.1));
-            let dix = round_i32((end.0 - start.0) * inv_m);
-            let diy = round_i32((end.1 - start.1) * inv_m);
-            for (px, d) in rgba.chunks_exact_mut(4).zip(depth.iter_mut()) {
-                let z = tagged(q, epoch);
-                if z > *d {
-                    *d = z;
-                    let c = tex.sample_fixed(ix, iy);
-                    let mr = ((c & 0xff) * (lr as u32 >> 16)) >> 8;
-                    let mg = (((c >> 8) & 0xff) * (lg as u32 >> 16)) >> 8;
-                    let mb = (((c >> 16) & 0xff) * (lb as u32 >> 16)) >> 8;
-                    let out = mr | mg << 8 | mb << 16 | 0xff00_0000;
-                    px.copy_from_slice(&out.to_le_bytes());
-                }
-                q = q.wrapping_add(dq);
-                ix = ix.wrapping_add(dix);
-                iy = iy.wrapping_add(diy);
-                lr = lr.wrapping_add(dlr);
-                lg = lg.wrapping_add(dlg);
-                lb = lb.wrapping_add(dlb);
-            }
-            k0 += m;
-            start = texel_at(k0);
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::render::spans::{FlatSpan, GouraudSpan, TexturedSpan};
+    use crate::render::texture::Texture;
 
     fn target(w: usize, h: usize) -> (Vec<u8>, Vec<u32>, Vec<[u32; 2]>) {
         (vec![0; w * h * 4], vec![0; w * h], vec![[u32::MAX, 0]; h])
@@ -505,7 +453,7 @@ mod tests {
             let tri = [[0.0, 0.0], [8.0, 0.0], [0.0, 8.0]];
             let full = 255.0;
             let a = [[100.0, uv, uv, 1.0, full, full, full]; 3];
-            triangle(&mut t, tri, a, &TexturedSpan(&tex));
+            triangle(&mut t, tri, a, &TexturedSpan(&tex.levels()[0]));
             assert_eq!(&rgba[0..4], &[199, 99, 49, 255], "uv {uv}");
         }
     }
@@ -526,13 +474,71 @@ mod tests {
             let near = FlatSpan([255, 0, 0, 255]);
             let far = FlatSpan([0, 0, 255, 255]);
             if order {
-                triangle(&mut t, tri, [[2.0]; 3], &near);
-                triangle(&mut t, tri, [[1.0]; 3], &far);
+                triangle_fixed(&mut t, tri, [[2.0]; 3], &near);
+                triangle_fixed(&mut t, tri, [[1.0]; 3], &far);
             } else {
-                triangle(&mut t, tri, [[1.0]; 3], &far);
-                triangle(&mut t, tri, [[2.0]; 3], &near);
+                triangle_fixed(&mut t, tri, [[1.0]; 3], &far);
+                triangle_fixed(&mut t, tri, [[2.0]; 3], &near);
             }
             assert_eq!(&rgba[0..4], &[255, 0, 0, 255]);
         }
     }
+
+    /// Draws one Gouraud triangle into a fresh target and returns the pixels.
+    fn gouraud(w: usize, h: usize, p: [[f32; 2]; 3], attr: [[f32; 4]; 3]) -> Vec<u8> {
+        let (mut rgba, mut depth, mut dirty) = target(w, h);
+        let mut t = Target {
+            rgba: &mut rgba,
+            depth: &mut depth,
+            dirty: &mut dirty,
+            epoch: 1 << 24,
+            width: w,
+            height: h,
+        };
+        triangle_fixed(&mut t, p, attr, &GouraudSpan);
+        rgba
+    }
+
+    #[test]
+    fn fixed_point_planes_interpolate_colours() {
+        // Red rises left to right, green top to bottom; the pixel at column x
+        // of a 64-wide triangle has red ≈ 4x.
+        let p = [[0.0, 0.0], [64.0, 0.0], [0.0, 64.0]];
+        let attr = [
+            [1000.0, 0.5, 0.5, 100.5],
+            [1000.0, 256.0 - 0.5, 0.5, 100.5],
+            [1000.0, 0.5, 255.5, 100.5],
+        ];
+        let rgba = gouraud(64, 64, p, attr);
+        for (x, y) in [(0usize, 0usize), (10, 5), (31, 20), (50, 3), (2, 60)] {
+            let px = &rgba[(y * 64 + x) * 4..][..4];
+            let (er, eg) = (255.0 * (x as f32 + 0.5) / 64.0, 255.0 * (y as f32 + 0.5) / 64.0);
+            assert!((px[0] as f32 - er).abs() <= 1.0, "red at {x},{y}: {px:?}");
+            assert!((px[1] as f32 - eg).abs() <= 1.0, "green at {x},{y}: {px:?}");
+            assert_eq!((px[2], px[3]), (100, 255));
+        }
+    }
+
+    #[test]
+    fn slivers_with_steep_gradients_stay_in_range() {
+        // Nearly degenerate triangles whose colour swings 0 → 255 across a
+        // fraction of a pixel: drawn (or not) without channels wrapping.
+        for k in 0..200 {
+            let f = k as f32 * 0.013;
+            let p = [[1.0 + f, 0.3], [30.0, 17.0 + f * 0.01], [1.0 + f + 1e-3, 0.31 + f]];
+            let attr = [
+                [10.0, 0.5, 255.5, 0.5],
+                [2e7, 255.5, 0.5, 0.5],
+                [10.0, 0.5, 0.5, 255.5],
+            ];
+            let rgba = gouraud(32, 32, p, attr);
+            for px in rgba.chunks_exact(4).filter(|px| px[3] == 255) {
+                // Written pixels are convex mixes of the three colours (sum
+                // 255); a channel wrapping past 0 or 255 would move it by 256.
+                let sum: u32 = px[..3].iter().map(|&c| c as u32).sum();
+                assert!((250..=259).contains(&sum), "pixel {px:?} in sliver {k}");
+            }
+        }
+    }
 }
+

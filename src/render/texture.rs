@@ -12,15 +12,31 @@ use std::path::Path;
 /// Largest accepted texture side, in texels.
 pub const MAX_TEXTURE_SIDE: u32 = 8192;
 
-/// An RGBA8 texture, rows top to bottom, one `u32` per texel (`r | g<<8 | b<<16 | a<<24`).
+/// An RGBA8 texture with its mip-map chain: level 0 is the image, each next
+/// level half the size (rounded up) by 2×2 box filtering, down to 1×1.
 ///
-/// Stored with one extra column and row repeating the last ones, so the
-/// bilinear sampler reads its right and lower neighbours without clamping.
+/// The textured mode picks a level per triangle from its texel-to-pixel
+/// ratio (see [`Texture::level_for`]): a 512² photo drawn over a face 120
+/// pixels wide otherwise samples texels scattered over the whole image, which
+/// both aliases and misses the cache.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Texture {
+    levels: Vec<MipLevel>,
+}
+
+/// One level of a texture: RGBA8 texels, rows top to bottom, one `u32` per
+/// texel (`r | g<<8 | b<<16 | a<<24`).
+///
+/// Stored with one extra texel on every side repeating the edge, so the
+/// bilinear sampler reads its neighbours without clamping and positions up
+/// to a texel outside the image sample the edge (clamp-to-edge).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MipLevel {
     width: u32,
     height: u32,
-    /// `(width + 1) × (height + 1)` texels.
+    /// `width + 2`.
+    stride: usize,
+    /// `(width + 2) × (height + 2)` texels.
     texels: Vec<u32>,
 }
 
@@ -33,6 +49,82 @@ pub enum TextureError {
     Length { expected: usize, got: usize },
     #[error("cannot read texture image: {0}")]
     Image(#[from] image::ImageError),
+}
+
+impl MipLevel {
+    /// A level from packed texels (`width × height`, rows top first).
+    fn from_texels(width: u32, height: u32, texels: &[u32]) -> MipLevel {
+        let (w, h) = (width as usize, height as usize);
+        let stride = w + 2;
+        let mut padded = Vec::with_capacity(stride * (h + 2));
+        for y in 0..h + 2 {
+            let row = &texels[y.saturating_sub(1).min(h - 1) * w..][..w];
+            padded.push(row[0]);
+            padded.extend_from_slice(row);
+            padded.push(row[w - 1]);
+        }
+        MipLevel {
+            width,
+            height,
+            stride,
+            texels: padded,
+        }
+    }
+
+    /// The next level: half the size (rounded up), each texel the rounded
+    /// mean of a 2×2 block (the edge texel repeated where a side is odd).
+    fn half(&self) -> MipLevel {
+        let (w, h) = (self.width.div_ceil(2), self.height.div_ceil(2));
+        let mut out = Vec::with_capacity(w as usize * h as usize);
+        let at = |x: u32, y: u32| {
+            let (x, y) = (x.min(self.width - 1), y.min(self.height - 1));
+            self.texels[(y as usize + 1) * self.stride + x as usize + 1]
+        };
+        for y in 0..h {
+            for x in 0..w {
+                let q = [
+                    at(2 * x, 2 * y),
+                    at(2 * x + 1, 2 * y),
+                    at(2 * x, 2 * y + 1),
+                    at(2 * x + 1, 2 * y + 1),
+                ];
+                let mut texel = 0u32;
+                for shift in [0, 8, 16, 24] {
+                    let sum: u32 = q.iter().map(|t| (t >> shift) & 0xff).sum();
+                    texel |= ((sum + 2) / 4) << shift;
+                }
+                out.push(texel);
+            }
+        }
+        MipLevel::from_texels(w, h, &out)
+    }
+
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Largest texel position in 24.8 fixed point (the last texel centre), x and y.
+    #[inline]
+    pub(crate) fn max_fixed(&self) -> (i32, i32) {
+        ((self.width as i32 - 1) << 8, (self.height as i32 - 1) << 8)
+    }
+
+    /// Bilinear sample at a texel position in 24.8 fixed point (0 = centre
+    /// of the first texel), from −256 (the padding texel before the first)
+    /// up to but excluding `width << 8` (and `height << 8`).
+    #[inline(always)]
+    pub(crate) fn sample_fixed(&self, ix: i32, iy: i32) -> u32 {
+        let (ax, ay) = ((ix & 255) as u32, (iy & 255) as u32);
+        let i0 = ((iy >> 8) + 1) as usize * self.stride + ((ix >> 8) + 1) as usize;
+        let t = &self.texels;
+        let top = lerp_texel(t[i0], t[i0 + 1], ax);
+        let bottom = lerp_texel(t[i0 + self.stride], t[i0 + self.stride + 1], ax);
+        lerp_texel(top, bottom, ay)
+    }
 }
 
 impl Texture {
@@ -48,29 +140,26 @@ impl Texture {
                 got: rgba.len(),
             });
         }
-        let (w, h) = (width as usize, height as usize);
-        let mut texels = Vec::with_capacity((w + 1) * (h + 1));
-        for row in rgba.chunks_exact(w * 4) {
-            texels.extend(
-                row.chunks_exact(4)
-                    .map(|p| u32::from_le_bytes([p[0], p[1], p[2], p[3]])),
-            );
-            texels.push(texels[texels.len() - 1]);
+        let texels: Vec<u32> = rgba
+            .chunks_exact(4)
+            .map(|p| u32::from_le_bytes([p[0], p[1], p[2], p[3]]))
+            .collect();
+        let mut levels = vec![MipLevel::from_texels(width, height, &texels)];
+        loop {
+            let last = &levels[levels.len() - 1];
+            if last.width == 1 && last.height == 1 {
+                break;
+            }
+            let next = last.half();
+            levels.push(next);
         }
-        texels.extend_from_within((w + 1) * (h - 1)..(w + 1) * h);
-        Ok(Texture {
-            width,
-            height,
-            texels,
-        })
+        Ok(Texture { levels })
     }
 
     /// One texel of one colour.
     pub fn solid(rgba: [u8; 4]) -> Texture {
         Texture {
-            width: 1,
-            height: 1,
-            texels: vec![u32::from_le_bytes(rgba); 4],
+            levels: vec![MipLevel::from_texels(1, 1, &[u32::from_le_bytes(rgba)])],
         }
     }
 
@@ -85,55 +174,44 @@ impl Texture {
     }
 
     pub fn width(&self) -> u32 {
-        self.width
+        self.levels[0].width
     }
 
     pub fn height(&self) -> u32 {
-        self.height
+        self.levels[0].height
     }
 
-    /// Bilinear sample at (u, v) (origin bottom-left), clamped to the edges;
-    /// returns the packed RGBA texel.
+    /// The mip-map chain, level 0 (the image) first.
+    pub fn levels(&self) -> &[MipLevel] {
+        &self.levels
+    }
+
+    /// The mip level for a triangle that covers `texel_area` texels of level 0
+    /// on `pixel_area` pixels: the level nearest to log₂ of the texel-to-pixel
+    /// ratio ρ = √(texel_area / pixel_area) (as OpenGL's nearest-mipmap
+    /// selection), so each pixel spans about one texel of it.
+    pub fn level_for(&self, texel_area: f32, pixel_area: f32) -> usize {
+        let rho2 = texel_area / pixel_area;
+        let mut level = 0;
+        // ρ ≥ √2·2^L  ⇔  ρ² ≥ 2·4^L.
+        let mut threshold = 2.0f32;
+        while level + 1 < self.levels.len() && rho2 >= threshold {
+            level += 1;
+            threshold *= 4.0;
+        }
+        level
+    }
+
+    /// Bilinear sample of level 0 at (u, v) (origin bottom-left), clamped to
+    /// the edges; returns the packed RGBA texel.
     #[inline]
     pub fn sample_bilinear(&self, u: f32, v: f32) -> u32 {
-        let stride = self.width as usize + 1;
+        let base = &self.levels[0];
         // Texel centres sit at +0.5; 8 bits of fraction for the weights.
-        // Clamping the fixed-point position to the first..last texel centre
-        // gives clamp-to-edge; the padding column and row supply the
-        // (zero-weight) right and lower neighbours at the far edges.
-        let fx = u * self.width as f32 - 0.5;
-        let fy = (1.0 - v) * self.height as f32 - 0.5;
-        let max_x = (self.width as i32 - 1) << 8;
-        let max_y = (self.height as i32 - 1) << 8;
-        let ix = fixed8(fx).clamp(0, max_x);
-        let iy = fixed8(fy).clamp(0, max_y);
-        let (ax, ay) = ((ix & 255) as u32, (iy & 255) as u32);
-        let i0 = (iy >> 8) as usize * stride + (ix >> 8) as usize;
-        let t = &self.texels;
-        let top = lerp_texel(t[i0], t[i0 + 1], ax);
-        let bottom = lerp_texel(t[i0 + stride], t[i0 + stride + 1], ax);
-        lerp_texel(top, bottom, ay)
-    }
-}
-
-impl Texture {
-    /// Largest texel position in 24.8 fixed point (the last texel centre), x and y.
-    #[inline]
-    pub(crate) fn max_fixed(&self) -> (i32, i32) {
-        ((self.width as i32 - 1) << 8, (self.height as i32 - 1) << 8)
-    }
-
-    /// Bilinear sample at a texel position in 24.8 fixed point (0 = centre
-    /// of the first texel), which must lie within [`Texture::max_fixed`].
-    #[inline(always)]
-    pub(crate) fn sample_fixed(&self, ix: i32, iy: i32) -> u32 {
-        let stride = self.width as usize + 1;
-        let (ax, ay) = ((ix & 255) as u32, (iy & 255) as u32);
-        let i0 = (iy >> 8) as usize * stride + (ix >> 8) as usize;
-        let t = &self.texels;
-        let top = lerp_texel(t[i0], t[i0 + 1], ax);
-        let bottom = lerp_texel(t[i0 + stride], t[i0 + stride + 1], ax);
-        lerp_texel(top, bottom, ay)
+        let fx = u * base.width as f32 - 0.5;
+        let fy = (1.0 - v) * base.height as f32 - 0.5;
+        let (max_x, max_y) = base.max_fixed();
+        base.sample_fixed(fixed8(fx).clamp(0, max_x), fixed8(fy).clamp(0, max_y))
     }
 }
 
@@ -189,6 +267,49 @@ mod tests {
         assert_eq!(px(0.0, 1.0), [255, 0, 0, 255]); // clamped corner
         let mid = px(0.5, 0.75); // halfway red → green
         assert!((mid[0] as i32 - 127).abs() <= 1 && (mid[1] as i32 - 127).abs() <= 1);
+    }
+
+    #[test]
+    fn mip_levels_halve_down_to_one_texel_and_average() {
+        // 5×3, odd sides: levels 5×3, 3×2, 2×1, 1×1.
+        let mut rgba = Vec::new();
+        for i in 0..15u8 {
+            rgba.extend_from_slice(&[i * 10, 100, 255 - i * 10, 255]);
+        }
+        let t = Texture::from_rgba(5, 3, &rgba).unwrap();
+        let sizes: Vec<_> = t.levels().iter().map(|l| (l.width(), l.height())).collect();
+        assert_eq!(sizes, vec![(5, 3), (3, 2), (2, 1), (1, 1)]);
+        // Level 1, texel (0, 0) = mean of texels 0, 1, 5, 6 → red (0+10+50+60)/4.
+        let c = t.levels()[1].sample_fixed(0, 0).to_le_bytes();
+        assert_eq!(c, [30, 100, 225, 255]);
+        // The last level is the whole image's colour, roughly.
+        let c = t.levels()[3].sample_fixed(0, 0).to_le_bytes();
+        assert!((60..=100).contains(&c[0]) && c[1] == 100, "{c:?}");
+    }
+
+    #[test]
+    fn level_selection_follows_the_texel_to_pixel_ratio() {
+        let t = Texture::from_rgba(512, 512, &[128; 512 * 512 * 4]).unwrap();
+        assert_eq!(t.levels().len(), 10);
+        assert_eq!(t.level_for(100.0, 100.0), 0); // 1 texel per pixel
+        assert_eq!(t.level_for(190.0, 100.0), 0); // ρ ≈ 1.38
+        assert_eq!(t.level_for(400.0, 100.0), 1); // ρ = 2
+        assert_eq!(t.level_for(1600.0, 100.0), 2); // ρ = 4
+        assert_eq!(t.level_for(1.0e12, 1.0), 9); // clamped to the last
+        assert_eq!(t.level_for(1.0, 0.0), 9); // a zero-area triangle
+        assert_eq!(t.level_for(f32::NAN, 1.0), 0);
+        assert_eq!(Texture::solid([1, 2, 3, 4]).level_for(1e6, 1.0), 0);
+    }
+
+    #[test]
+    fn samples_just_outside_the_image_repeat_the_edge() {
+        let rgba = [10, 0, 0, 255, 200, 0, 0, 255];
+        let t = Texture::from_rgba(2, 1, &rgba).unwrap();
+        let l = &t.levels()[0];
+        assert_eq!(l.sample_fixed(-256, -256).to_le_bytes()[0], 10);
+        assert_eq!(l.sample_fixed(-128, 0).to_le_bytes()[0], 10);
+        assert_eq!(l.sample_fixed(256 + 255, 255).to_le_bytes()[0], 200);
+        assert_eq!(l.sample_fixed(128, 0).to_le_bytes()[0], 105);
     }
 
     #[test]

@@ -1,0 +1,152 @@
+//! The filled passes of a frame: per mode, which triangles are drawn, with
+//! which attributes and span shader (depth only for hidden lines, flat,
+//! Gouraud, textured with a mip level per triangle).
+//!
+//! Facing is decided from the winding on screen (see the module doc of
+//! `render`); back faces are lit with the reversed normal unless culled. This
+//! module does not project or light vertices.
+
+use super::light::{Lighting, Material};
+use super::raster::{self, screen_area2, Target};
+use super::spans::{AffineTexturedSpan, DepthSpan, FlatSpan, GouraudSpan, TexturedSpan};
+use super::texture::Texture;
+use super::ScreenVertex;
+use glam::{Vec2, Vec3};
+
+/// The three screen vertices of a triangle, if all its indices are below `n`.
+#[inline]
+pub(super) fn fetch<'a>(
+    verts: &'a [ScreenVertex],
+    n: usize,
+    tri: &[u32; 3],
+) -> Option<[&'a ScreenVertex; 3]> {
+    let [i, j, k] = tri.map(|i| i as usize);
+    if i < n && j < n && k < n {
+        Some([&verts[i], &verts[j], &verts[k]])
+    } else {
+        None
+    }
+}
+
+#[inline(always)]
+fn screen(a: &ScreenVertex, b: &ScreenVertex, c: &ScreenVertex) -> [[f32; 2]; 3] {
+    [[a.x, a.y], [b.x, b.y], [c.x, c.y]]
+}
+
+/// Depth only, for the wireframe mode's hidden lines.
+pub(super) fn depth(t: &mut Target<'_>, tris: &[[u32; 3]], verts: &[ScreenVertex], cull: bool) {
+    for tri in tris {
+        if let Some([a, b, c]) = fetch(verts, verts.len(), tri) {
+            let p = screen(a, b, c);
+            if cull && screen_area2(p) >= 0.0 {
+                continue;
+            }
+            raster::triangle_fixed(t, p, [[a.q], [b.q], [c.q]], &DepthSpan);
+        }
+    }
+}
+
+/// One colour per triangle from its face normal.
+pub(super) fn flat(
+    t: &mut Target<'_>,
+    tris: &[[u32; 3]],
+    verts: &[ScreenVertex],
+    cull: bool,
+    lighting: &Lighting,
+    material: &Material,
+) {
+    for tri in tris {
+        if let Some([a, b, c]) = fetch(verts, verts.len(), tri) {
+            let p = screen(a, b, c);
+            let front = screen_area2(p) < 0.0;
+            if cull && !front {
+                continue;
+            }
+            let nrm = (b.view - a.view)
+                .cross(c.view - a.view)
+                .normalize_or(Vec3::Z);
+            let nrm = if front { nrm } else { -nrm };
+            let c3 = super::to_rgb8(lighting.shade(nrm, material));
+            let shader = FlatSpan([c3[0], c3[1], c3[2], 255]);
+            raster::triangle_fixed(t, p, [[a.q], [b.q], [c.q]], &shader);
+        }
+    }
+}
+
+/// Per-vertex colours interpolated (the vertices' lit colours, 0–255).
+pub(super) fn gouraud(t: &mut Target<'_>, tris: &[[u32; 3]], verts: &[ScreenVertex], cull: bool) {
+    for tri in tris {
+        if let Some([a, b, c]) = fetch(verts, verts.len(), tri) {
+            let p = screen(a, b, c);
+            let front = screen_area2(p) < 0.0;
+            if cull && !front {
+                continue;
+            }
+            let attr = [a, b, c].map(|v| {
+                let c = if front { v.front } else { v.back };
+                // +½ so that the span's truncation rounds.
+                [v.q, c[0] + 0.5, c[1] + 0.5, c[2] + 0.5]
+            });
+            raster::triangle_fixed(t, p, attr, &GouraudSpan);
+        }
+    }
+}
+
+/// Largest affine texture error accepted, texels: a triangle whose texel
+/// extent × relative change of 1/w stays below 4× this is drawn with
+/// screen-linear texture coordinates (the error of linear interpolation is
+/// at most ¼ of that product).
+const AFFINE_TEXEL_ERROR: f32 = 1.0 / 16.0;
+
+/// Texture × per-vertex light factors (0–256 per channel), perspective-correct
+/// where it matters, on the mip level each triangle's texel-to-pixel ratio
+/// asks for.
+pub(super) fn textured(
+    t: &mut Target<'_>,
+    tris: &[[u32; 3]],
+    verts: &[ScreenVertex],
+    uvs: &[Vec2],
+    cull: bool,
+    tex: &Texture,
+) {
+    let n = verts.len().min(uvs.len());
+    let (tw0, th0) = (tex.width() as f32, tex.height() as f32);
+    for tri in tris {
+        let Some([a, b, c]) = fetch(verts, n, tri) else {
+            continue;
+        };
+        let p = screen(a, b, c);
+        let area2 = screen_area2(p);
+        let front = area2 < 0.0;
+        if cull && !front {
+            continue;
+        }
+        let uv = tri.map(|i| uvs[i as usize]);
+        let uv_area2 = (uv[1] - uv[0]).perp_dot(uv[2] - uv[0]) * tw0 * th0;
+        let level = &tex.levels()[tex.level_for(uv_area2.abs(), area2.abs())];
+        let (tw, th) = (level.width() as f32, level.height() as f32);
+        let light = |v: &ScreenVertex| if front { v.front } else { v.back };
+        // Texel positions on this level (0 = first texel centre, y down).
+        let texel = uv.map(|t| [t.x * tw - 0.5, (1.0 - t.y) * th - 0.5]);
+        let w = [a.w_inv, b.w_inv, c.w_inv];
+        let (w_lo, w_hi) = (w[0].min(w[1]).min(w[2]), w[0].max(w[1]).max(w[2]));
+        let extent = texel
+            .iter()
+            .flat_map(|t| texel.iter().map(move |s| (t[0] - s[0]).abs().max((t[1] - s[1]).abs())))
+            .fold(0.0f32, f32::max);
+        if extent * (w_hi - w_lo) <= 4.0 * AFFINE_TEXEL_ERROR * w_lo {
+            let attr = [(a, 0), (b, 1), (c, 2)].map(|(v, k)| {
+                let l = light(v);
+                [v.q, texel[k][0], texel[k][1], l[0], l[1], l[2]]
+            });
+            raster::triangle_fixed(t, p, attr, &AffineTexturedSpan(level));
+        } else {
+            let attr = [(a, 0), (b, 1), (c, 2)].map(|(v, k)| {
+                let l = light(v);
+                let uv = uv[k];
+                [v.q, uv.x * v.w_inv, uv.y * v.w_inv, v.w_inv, l[0], l[1], l[2]]
+            });
+            raster::triangle(t, p, attr, &TexturedSpan(level));
+        }
+    }
+}
