@@ -8,7 +8,7 @@
 
 use super::light::{Lighting, Material};
 use super::raster::{self, screen_area2, Target};
-use super::spans::{AffineTexturedSpan, DepthSpan, FlatSpan, GouraudSpan, TexturedSpan};
+use super::spans::{AffineGreySpan, AffineTexturedSpan, DepthSpan, FlatSpan, GouraudSpan, TexturedSpan};
 use super::texture::Texture;
 use super::ScreenVertex;
 use glam::{Vec2, Vec3};
@@ -134,7 +134,17 @@ pub(super) fn textured(
             .iter()
             .flat_map(|t| texel.iter().map(move |s| (t[0] - s[0]).abs().max((t[1] - s[1]).abs())))
             .fold(0.0f32, f32::max);
-        if extent * (w_hi - w_lo) <= 4.0 * AFFINE_TEXEL_ERROR * w_lo {
+        let grey = [a, b, c].iter().all(|v| {
+            let l = light(v);
+            l[0] == l[1] && l[1] == l[2]
+        });
+        let affine = extent * (w_hi - w_lo) <= 4.0 * AFFINE_TEXEL_ERROR * w_lo;
+        if affine && grey {
+            let attr = [(a, 0), (b, 1), (c, 2)].map(|(v, k)| {
+                [v.q, texel[k][0], texel[k][1], light(v)[0]]
+            });
+            raster::triangle_fixed(t, p, attr, &AffineGreySpan(level));
+        } else if affine {
             let attr = [(a, 0), (b, 1), (c, 2)].map(|(v, k)| {
                 let l = light(v);
                 [v.q, texel[k][0], texel[k][1], l[0], l[1], l[2]]

@@ -9,7 +9,7 @@
 
 use super::camera::DEPTH_MAX;
 use super::raster::{clamp_or_lo, round_i32, FixedShader, SpanShader};
-use super::texture::MipLevel;
+use super::texture::{narrow, MipLevel};
 
 /// Fractional bits of the fixed-point depth.
 const DEPTH_FRAC: i32 = 7;
@@ -110,14 +110,56 @@ impl FixedShader<1> for DepthSpan {
     }
 }
 
-/// A texel (r | g<<8 | b<<16) times per-channel light factors given as
-/// 16.16 values below 256 (256 = unchanged), opaque.
+/// A texel in 16-bit lanes (see `MipLevel::sample_wide`) times per-channel
+/// light factors given as 16.16 values below 256 (256 = unchanged), as an
+/// opaque packed RGBA pixel.
 #[inline(always)]
-fn modulate(c: u32, lr: i32, lg: i32, lb: i32) -> u32 {
-    let mr = ((c & 0xff) * (lr as u32 >> 16)) >> 8;
-    let mg = (((c >> 8) & 0xff) * (lg as u32 >> 16)) >> 8;
-    let mb = (((c >> 16) & 0xff) * (lb as u32 >> 16)) >> 8;
-    mr | mg << 8 | mb << 16 | 0xff00_0000
+fn modulate(c: u64, lr: i32, lg: i32, lb: i32) -> u32 {
+    let c = c as usize;
+    let mr = ((c & 0xff) * (lr as usize >> 16)) >> 8;
+    let mg = (((c >> 16) & 0xff) * (lg as usize >> 16)) >> 8;
+    let mb = (((c >> 32) & 0xff) * (lb as usize >> 16)) >> 8;
+    (mr | mg << 8 | mb << 16) as u32 | 0xff00_0000
+}
+
+/// As [`modulate`] for a grey light (one factor for all channels): one
+/// multiplication for the four lanes (each stays below 255·255 < 2¹⁶).
+#[inline(always)]
+fn modulate_grey(c: u64, l: i32) -> u32 {
+    let m = (c * (l as u64 >> 16)) >> 8;
+    narrow(m & 0x00ff_00ff_00ff_00ff) | 0xff00_0000
+}
+
+/// [`AffineTexturedSpan`] for a grey light, the usual case (white lights
+/// on the white material the textured mode uses). Attributes: q, texel x
+/// and y, light factor (0–256).
+pub(crate) struct AffineGreySpan<'t>(pub &'t MipLevel);
+
+impl FixedShader<4> for AffineGreySpan<'_> {
+    const SCALE: [f32; 4] = [DEPTH_SCALE, FIX, FIX, FIX];
+
+    fn range(&self) -> [(f32, f32); 4] {
+        let (w, h) = (self.0.width() as f32, self.0.height() as f32);
+        [DEPTH_RANGE, (-1.0, w), (-1.0, h), LIGHT_RANGE]
+    }
+
+    #[inline(always)]
+    fn span(&self, rgba: &mut [u8], depth: &mut [u32], epoch: u32, s: [i32; 4], d: [i32; 4]) {
+        let tex = self.0;
+        let [mut q, mut u, mut v, mut l] = s;
+        for (px, z_old) in rgba.chunks_exact_mut(4).zip(depth.iter_mut()) {
+            let z = tagged(q, epoch);
+            if z > *z_old {
+                *z_old = z;
+                let c = tex.sample_wide(u >> 8, v >> 8);
+                px.copy_from_slice(&modulate_grey(c, l).to_le_bytes());
+            }
+            q = q.wrapping_add(d[0]);
+            u = u.wrapping_add(d[1]);
+            v = v.wrapping_add(d[2]);
+            l = l.wrapping_add(d[3]);
+        }
+    }
 }
 
 /// Texture × lighting with texture coordinates interpolated linearly in
@@ -154,7 +196,7 @@ impl FixedShader<6> for AffineTexturedSpan<'_> {
             let z = tagged(q, epoch);
             if z > *z_old {
                 *z_old = z;
-                let c = tex.sample_fixed(u >> 8, v >> 8);
+                let c = tex.sample_wide(u >> 8, v >> 8);
                 px.copy_from_slice(&modulate(c, lr, lg, lb).to_le_bytes());
             }
             q = q.wrapping_add(d[0]);
@@ -227,7 +269,7 @@ impl SpanShader<7> for TexturedSpan<'_> {
                 let z = tagged(q, epoch);
                 if z > *z_old {
                     *z_old = z;
-                    let c = tex.sample_fixed(ix, iy);
+                    let c = tex.sample_wide(ix, iy);
                     px.copy_from_slice(&modulate(c, lr, lg, lb).to_le_bytes());
                 }
                 q = q.wrapping_add(dq);

@@ -24,8 +24,9 @@ pub struct Texture {
     levels: Vec<MipLevel>,
 }
 
-/// One level of a texture: RGBA8 texels, rows top to bottom, one `u32` per
-/// texel (`r | g<<8 | b<<16 | a<<24`).
+/// One level of a texture: RGBA8 texels, rows top to bottom, one `u64` per
+/// texel with each channel in a 16-bit lane (`r | g<<16 | b<<32 | a<<48`),
+/// so that bilinear filtering is four multiplications for all channels.
 ///
 /// Stored with one extra texel on every side repeating the edge, so the
 /// bilinear sampler reads its neighbours without clamping and positions up
@@ -36,8 +37,8 @@ pub struct MipLevel {
     height: u32,
     /// `width + 2`.
     stride: usize,
-    /// `(width + 2) × (height + 2)` texels.
-    texels: Vec<u32>,
+    /// `(width + 2) × (height + 2)` texels, channels in 16-bit lanes.
+    texels: Vec<u64>,
 }
 
 /// Why a texture could not be made.
@@ -59,9 +60,9 @@ impl MipLevel {
         let mut padded = Vec::with_capacity(stride * (h + 2));
         for y in 0..h + 2 {
             let row = &texels[y.saturating_sub(1).min(h - 1) * w..][..w];
-            padded.push(row[0]);
-            padded.extend_from_slice(row);
-            padded.push(row[w - 1]);
+            padded.push(widen(row[0]));
+            padded.extend(row.iter().map(|&t| widen(t)));
+            padded.push(widen(row[w - 1]));
         }
         MipLevel {
             width,
@@ -78,7 +79,7 @@ impl MipLevel {
         let mut out = Vec::with_capacity(w as usize * h as usize);
         let at = |x: u32, y: u32| {
             let (x, y) = (x.min(self.width - 1), y.min(self.height - 1));
-            self.texels[(y as usize + 1) * self.stride + x as usize + 1]
+            narrow(self.texels[(y as usize + 1) * self.stride + x as usize + 1])
         };
         for y in 0..h {
             for x in 0..w {
@@ -115,16 +116,45 @@ impl MipLevel {
 
     /// Bilinear sample at a texel position in 24.8 fixed point (0 = centre
     /// of the first texel), from −256 (the padding texel before the first)
-    /// up to but excluding `width << 8` (and `height << 8`).
+    /// up to but excluding `width << 8` (and `height << 8`); packed RGBA.
     #[inline(always)]
     pub(crate) fn sample_fixed(&self, ix: i32, iy: i32) -> u32 {
-        let (ax, ay) = ((ix & 255) as u32, (iy & 255) as u32);
+        narrow(self.sample_wide(ix, iy))
+    }
+
+    /// As [`MipLevel::sample_fixed`], with the channels in 16-bit lanes.
+    ///
+    /// The four weights are 8-bit and sum to 256, so each lane of the
+    /// weighted sum stays below 255·256 < 2¹⁶ and one `u64` multiplication
+    /// weights all four channels of a texel.
+    #[inline(always)]
+    pub(crate) fn sample_wide(&self, ix: i32, iy: i32) -> u64 {
+        let (ax, ay) = ((ix & 255) as u64, (iy & 255) as u64);
+        let w11 = (ax * ay + 128) >> 8;
+        let (w01, w10) = (ax - w11, ay - w11);
+        let w00 = 256 + w11 - ax - ay;
         let i0 = ((iy >> 8) + 1) as usize * self.stride + ((ix >> 8) + 1) as usize;
         let t = &self.texels;
-        let top = lerp_texel(t[i0], t[i0 + 1], ax);
-        let bottom = lerp_texel(t[i0 + self.stride], t[i0 + self.stride + 1], ax);
-        lerp_texel(top, bottom, ay)
+        let top = t[i0] * w00 + t[i0 + 1] * w01;
+        let bottom = t[i0 + self.stride] * w10 + t[i0 + self.stride + 1] * w11;
+        ((top + bottom) >> 8) & LANES
     }
+}
+
+/// The low byte of each 16-bit lane.
+const LANES: u64 = 0x00ff_00ff_00ff_00ff;
+
+/// A packed RGBA texel with each channel moved into a 16-bit lane.
+#[inline(always)]
+pub(crate) fn widen(t: u32) -> u64 {
+    let t = t as u64;
+    (t & 0xff) | (t & 0xff00) << 8 | (t & 0xff_0000) << 16 | (t & 0xff00_0000) << 24
+}
+
+/// The inverse of [`widen`] (lanes must hold bytes).
+#[inline(always)]
+pub(crate) fn narrow(t: u64) -> u32 {
+    ((t & 0xff) | (t >> 8) & 0xff00 | (t >> 16) & 0xff_0000 | (t >> 24) & 0xff00_0000) as u32
 }
 
 impl Texture {
@@ -226,15 +256,6 @@ fn fixed8(v: f32) -> i32 {
     (v as f64 + 6_755_399_441_055_744.0).to_bits() as i32
 }
 
-/// `a + (b − a)·f/256` on all four bytes at once (two channels per 32-bit lane).
-#[inline(always)]
-fn lerp_texel(a: u32, b: u32, f: u32) -> u32 {
-    let g = 256 - f;
-    let rb = ((a & 0x00ff_00ff) * g + (b & 0x00ff_00ff) * f) >> 8;
-    let ga = (((a >> 8) & 0x00ff_00ff) * g + ((b >> 8) & 0x00ff_00ff) * f) >> 8;
-    (rb & 0x00ff_00ff) | ((ga & 0x00ff_00ff) << 8)
-}
-
 /// The thesis' default texture coordinates (§6.1): each vertex's x and y
 /// normalised over the bounding box of `positions`. Written into `out`.
 pub fn default_uvs(positions: &[Vec3], out: &mut Vec<Vec2>) {
@@ -310,6 +331,19 @@ mod tests {
         assert_eq!(l.sample_fixed(-128, 0).to_le_bytes()[0], 10);
         assert_eq!(l.sample_fixed(256 + 255, 255).to_le_bytes()[0], 200);
         assert_eq!(l.sample_fixed(128, 0).to_le_bytes()[0], 105);
+    }
+
+    #[test]
+    fn bilinear_weights_sum_to_one_on_every_fraction() {
+        // A flat texture must come back unchanged at every sub-texel position.
+        let t = Texture::from_rgba(3, 3, &[255, 7, 128, 255].repeat(9)).unwrap();
+        let l = &t.levels()[0];
+        for iy in (0..512).step_by(7) {
+            for ix in (0..512).step_by(5) {
+                assert_eq!(l.sample_fixed(ix, iy).to_le_bytes(), [255, 7, 128, 255]);
+            }
+        }
+        assert_eq!(narrow(widen(0x8040_20ff)), 0x8040_20ff);
     }
 
     #[test]
