@@ -1,6 +1,8 @@
 //! Criterion benchmarks of the renderer: one frame per mode at 256² and 512²
 //! (clear, vertex lighting, rasterization; the frame ends in the renderer's
-//! RGBA buffer), and encoding one rendered frame per format.
+//! RGBA buffer), encoding one rendered frame per format (JPEG both with the
+//! renderer's own encoder and, for comparison, the `jpeg-encoder` crate it
+//! replaced), and a whole 256² Gouraud frame rendered and JPEG-encoded.
 //!
 //! The face is the built-in model when it is available, else the procedural
 //! 880-triangle test head (the size of the render anchors' face mask). Every
@@ -73,9 +75,42 @@ fn bench_encode(c: &mut Criterion) {
                 b.iter(|| black_box(enc.encode(&frame, format).expect("encodes").len()))
             });
         }
+        let mut out = Vec::new();
+        group.bench_function(BenchmarkId::new("jpeg_q80_crate", size), |b| {
+            b.iter(|| {
+                out.clear();
+                let mut jpeg = jpeg_encoder::Encoder::new(&mut out, 80);
+                jpeg.set_sampling_factor(jpeg_encoder::SamplingFactor::F_2_2);
+                let side = size as u16;
+                jpeg.encode(&frame.rgba, side, side, jpeg_encoder::ColorType::Rgba)
+                    .expect("encodes");
+                black_box(out.len())
+            })
+        });
     }
     group.finish();
 }
 
-criterion_group!(benches, bench_render, bench_encode);
+fn bench_frame(c: &mut Criterion) {
+    let (model, neutral) = testface::test_head(22, 20);
+    let mut renderer = Renderer::new(256, 256);
+    let mut enc = FrameEncoder::new();
+    let opts = RenderOptions::default();
+    let mut posed = neutral.clone();
+    let mut t = 0u32;
+    c.bench_function("frame/gouraud_jpeg_q80/256", |b| {
+        b.iter(|| {
+            t = t.wrapping_add(1);
+            let s = 1.0 + 0.01 * ((t % 16) as f32 / 16.0);
+            for (p, n) in posed.positions.iter_mut().zip(&neutral.positions) {
+                *p = *n * s;
+            }
+            let frame = renderer.render(&model, &posed, &opts);
+            let jpeg = enc.encode(frame, ImageFormat::Jpeg { quality: 80 });
+            black_box(jpeg.expect("encodes").len())
+        })
+    });
+}
+
+criterion_group!(benches, bench_render, bench_encode, bench_frame);
 criterion_main!(benches);

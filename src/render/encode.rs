@@ -5,10 +5,14 @@
 //! Choices (measured in render-anchors RESULTS.md §2 and again in this
 //! project's `benches/render.rs`, see BENCHMARKS.md): PNG through the `png`
 //! crate with `Compression::Fast` (fdeflate; 30× faster than the default
-//! level for ~1.5× the bytes), JPEG through the pure-Rust `jpeg-encoder`
-//! crate with 4:2:0 chroma subsampling (its `simd` feature; 2× faster than the
-//! `image` crate's 4:4:4 encoder, and no C dependency, unlike libjpeg-turbo).
+//! level for ~1.5× the bytes), JPEG through this crate's own baseline 4:2:0
+//! encoder (`render::jpeg`), which codes the uniform background of a face
+//! frame without colour conversion or DCT. It replaced the pure-Rust
+//! `jpeg-encoder` crate (4:2:0, `simd` feature; itself 2× faster than the
+//! `image` crate's encoder), which the render benchmark still measures beside
+//! it; libjpeg-turbo would need a C dependency.
 
+use super::jpeg::JpegEncoder;
 use super::Frame;
 use std::str::FromStr;
 
@@ -91,14 +95,13 @@ pub enum EncodeError {
     },
     #[error("PNG encoding failed: {0}")]
     Png(#[from] png::EncodingError),
-    #[error("JPEG encoding failed: {0}")]
-    Jpeg(#[from] jpeg_encoder::EncodingError),
 }
 
 /// Encodes frames into a buffer it keeps between calls.
 #[derive(Debug, Default)]
 pub struct FrameEncoder {
     out: Vec<u8>,
+    jpeg: JpegEncoder,
 }
 
 impl FrameEncoder {
@@ -141,9 +144,8 @@ impl FrameEncoder {
                         })
                     }
                 };
-                let mut enc = jpeg_encoder::Encoder::new(&mut self.out, quality.clamp(1, 100));
-                enc.set_sampling_factor(jpeg_encoder::SamplingFactor::F_2_2);
-                enc.encode(&frame.rgba, w, h, jpeg_encoder::ColorType::Rgba)?;
+                self.jpeg
+                    .encode(&frame.rgba, w, h, quality.clamp(1, 100), &mut self.out);
             }
         }
         Ok(&self.out)

@@ -31,6 +31,8 @@ pub mod encode;
 mod eyes;
 mod fill;
 pub mod font;
+pub mod jpeg;
+mod jpeg_tables;
 pub mod light;
 mod line;
 pub mod overlay;
