@@ -131,6 +131,40 @@ impl Lighting {
     }
 }
 
+impl Lighting {
+    /// [`Lighting::shade`] for the normal `n` and for `-n` (the back side
+    /// of a two-sided surface) in one pass over the lights.
+    #[inline]
+    pub fn shade_two_sided(&self, n: Vec3, m: &Material) -> (Vec3, Vec3) {
+        let base = m.emission + self.global_ambient * m.ambient;
+        let (mut front, mut back) = (base, base);
+        for l in self.lights.iter().take(Self::MAX_LIGHTS) {
+            let ambient = l.ambient * m.ambient;
+            front += ambient;
+            back += ambient;
+            let ndl = n.dot(l.direction);
+            // Only the side facing the light gets its diffuse and specular terms.
+            let (lit, sign) = if ndl > 0.0 {
+                (&mut front, 1.0)
+            } else {
+                (&mut back, -1.0)
+            };
+            let ndl = ndl * sign;
+            if ndl > 0.0 {
+                *lit += l.diffuse * m.diffuse * ndl;
+                if m.shininess > 0.0 && l.specular != Vec3::ZERO {
+                    let h = (l.direction + Vec3::Z).normalize_or(Vec3::Z);
+                    let ndh = sign * n.dot(h);
+                    if ndh > 0.0 {
+                        *lit += l.specular * m.specular * pow_shininess(ndh, m.shininess);
+                    }
+                }
+            }
+        }
+        (front, back)
+    }
+}
+
 /// `x^s` for the specular term: integer exponents by multiplication (no libm
 /// call), others through `powf`.
 #[inline]
@@ -180,6 +214,22 @@ mod tests {
         // Facing away: no diffuse.
         let c = l.shade(-Vec3::Z, &m);
         assert!((c - Vec3::new(0.2, 0.1, 0.1)).length() < 1e-5, "{c}");
+    }
+
+    #[test]
+    fn two_sided_shading_matches_two_one_sided_calls() {
+        let lighting = Lighting::portrait();
+        let m = Material::skin();
+        for n in [
+            Vec3::Z,
+            -Vec3::Z,
+            Vec3::new(0.6, -0.3, 0.2).normalize(),
+            Vec3::X,
+        ] {
+            let (f, b) = lighting.shade_two_sided(n, &m);
+            assert!((f - lighting.shade(n, &m)).length() < 1e-6, "{n}");
+            assert!((b - lighting.shade(-n, &m)).length() < 1e-6, "{n}");
+        }
     }
 
     #[test]

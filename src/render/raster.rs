@@ -176,7 +176,7 @@ fn rows(p: [[f32; 2]; 3], height: usize) -> Option<Rows> {
     if area2 == 0.0 || !area2.is_finite() {
         return None;
     }
-    if p.iter().flatten().any(|c| !(c.abs() < MAX_COORD)) {
+    if p.iter().flatten().any(|c| c.is_nan() || c.abs() >= MAX_COORD) {
         return None;
     }
     let [mut top, mut mid, mut bot] = p;
@@ -258,6 +258,8 @@ struct Planes<const N: usize> {
     ay: i32,
 }
 
+// Attribute k indexes several arrays in lockstep.
+#[allow(clippy::needless_range_loop)]
 #[inline(always)]
 fn planes<const N: usize>(p: [[f32; 2]; 3], r: &Rows, attr: &[[f32; N]; 3]) -> Planes<N> {
     let (x0, y0) = (p[0][0], p[0][1]);
@@ -284,6 +286,7 @@ fn planes<const N: usize>(p: [[f32; 2]; 3], r: &Rows, attr: &[[f32; N]; 3]) -> P
 }
 
 /// Rasterizes one triangle with `N` `f32` attributes per vertex.
+#[allow(clippy::needless_range_loop)]
 #[inline]
 pub(crate) fn triangle<const N: usize, S: SpanShader<N>>(
     t: &mut Target<'_>,
@@ -312,6 +315,7 @@ pub(crate) fn triangle<const N: usize, S: SpanShader<N>>(
 const CENTRE_SLACK: f32 = 1.0 / 64.0;
 
 /// Rasterizes one triangle with `N` attributes stepped in fixed point.
+#[allow(clippy::needless_range_loop)]
 #[inline]
 pub(crate) fn triangle_fixed<const N: usize, S: FixedShader<N>>(
     t: &mut Target<'_>,
@@ -512,7 +516,10 @@ mod tests {
         let rgba = gouraud(64, 64, p, attr);
         for (x, y) in [(0usize, 0usize), (10, 5), (31, 20), (50, 3), (2, 60)] {
             let px = &rgba[(y * 64 + x) * 4..][..4];
-            let (er, eg) = (255.0 * (x as f32 + 0.5) / 64.0, 255.0 * (y as f32 + 0.5) / 64.0);
+            let (er, eg) = (
+                255.0 * (x as f32 + 0.5) / 64.0,
+                255.0 * (y as f32 + 0.5) / 64.0,
+            );
             assert!((px[0] as f32 - er).abs() <= 1.0, "red at {x},{y}: {px:?}");
             assert!((px[1] as f32 - eg).abs() <= 1.0, "green at {x},{y}: {px:?}");
             assert_eq!((px[2], px[3]), (100, 255));
@@ -525,7 +532,11 @@ mod tests {
         // fraction of a pixel: drawn (or not) without channels wrapping.
         for k in 0..200 {
             let f = k as f32 * 0.013;
-            let p = [[1.0 + f, 0.3], [30.0, 17.0 + f * 0.01], [1.0 + f + 1e-3, 0.31 + f]];
+            let p = [
+                [1.0 + f, 0.3],
+                [30.0, 17.0 + f * 0.01],
+                [1.0 + f + 1e-3, 0.31 + f],
+            ];
             let attr = [
                 [10.0, 0.5, 255.5, 0.5],
                 [2e7, 255.5, 0.5, 0.5],
@@ -541,4 +552,3 @@ mod tests {
         }
     }
 }
-
