@@ -176,7 +176,10 @@ fn rows(p: [[f32; 2]; 3], height: usize) -> Option<Rows> {
     if area2 == 0.0 || !area2.is_finite() {
         return None;
     }
-    if p.iter().flatten().any(|c| c.is_nan() || c.abs() >= MAX_COORD) {
+    if p.iter()
+        .flatten()
+        .any(|c| c.is_nan() || c.abs() >= MAX_COORD)
+    {
         return None;
     }
     let [mut top, mut mid, mut bot] = p;
