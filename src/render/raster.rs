@@ -337,6 +337,8 @@ pub(crate) fn triangle_fixed<const N: usize, S: FixedShader<N>>(
         .iter()
         .flat_map(|v| [(v[0] - r.top[0]).abs(), v[1] - r.top[1]])
         .fold(1.0f32, |m, v| if v > m { v } else { m });
+    // Error of the plane from rounding its gradients, per unit of spread.
+    let fuzz = 4e-6 * ext * ext / r.area2.abs();
     let range = shader.range();
     let mut trusted = true;
     let mut step = [0i32; N];
@@ -352,7 +354,7 @@ pub(crate) fn triangle_fixed<const N: usize, S: FixedShader<N>>(
         // Gradient rounding (relative to the attribute's spread over the
         // triangle's size), pixel-centre slack, and fixed-point stepping.
         let tol = grad * CENTRE_SLACK
-            + 4e-6 * spread * ext * ext / r.area2.abs()
+            + spread * fuzz
             + 4.0 * ext / S::SCALE[k];
         trusted &= vmin - tol >= lo && vmax + tol < hi;
         step[k] = round_i32(pl.dx[k] * S::SCALE[k]);
