@@ -16,7 +16,15 @@ fn main() {
         std::process::exit(2);
     };
     let (model, posed) = testface::test_head(22, 20);
-    let tex = std::sync::Arc::new(Texture::from_rgba(2, 2, &[200u8; 16]).unwrap());
+    // A 512² texture with per-texel grain, as in benches/render.rs.
+    let mut rgba = Vec::with_capacity(512 * 512 * 4);
+    let mut seed = 0x1234_5678u32;
+    for _ in 0..512 * 512 {
+        seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        let grain = (seed >> 27) as u8;
+        rgba.extend_from_slice(&[200 + grain / 2, 150 + grain, 120 + grain, 255]);
+    }
+    let tex = std::sync::Arc::new(Texture::from_rgba(512, 512, &rgba).unwrap());
     let mut r = Renderer::new(size, size);
     let mut o = RenderOptions::with_mode(mode);
     o.texture = Some(tex);
