@@ -8,8 +8,12 @@
 //!   allocate. It holds no global state: make one per thread and render many
 //!   sessions in parallel.
 //! - Filled triangles use our own scanline rasterizer ([`raster`]: pixel-centre
-//!   edge rule, `f32` depth buffer, attributes stepped per pixel,
-//!   perspective-correct texture coordinates, bilinear filtering). Wireframes
+//!   edge rule, epoch-tagged 24-bit depth buffer, attributes set up once per
+//!   triangle as fixed-point planes; the per-mode passes are in `fill`, the
+//!   span loops in `spans`). Textures are mip-mapped with a level per
+//!   triangle, filtered bilinearly, and interpolated perspective-correctly
+//!   except where the triangle's depth varies too little for it to matter
+//!   (sub-texel error). Wireframes
 //!   and overlays use Wu's anti-aliased lines ([`line`]) that can be depth
 //!   tested. tiny-skia was considered and not used: it has no depth buffer and
 //!   no per-vertex colour, so it cannot do Gouraud or hidden surfaces, its
@@ -23,6 +27,10 @@
 //!   from the triangle's winding on screen, so a mirrored half-face mesh whose
 //!   mirrored half has its winding reversed (as it must, to stay
 //!   counter-clockwise from outside) is handled like the original half.
+//!
+//! - Frames are encoded by [`encode`]; JPEG by this crate's own baseline
+//!   encoder ([`jpeg`]), which codes the uniform background of a face frame
+//!   without colour conversion or DCT.
 //!
 //! This module does not pose faces (see `pose`) or decode model files.
 
