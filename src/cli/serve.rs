@@ -96,8 +96,19 @@ async fn shutdown_signal() {
     }
 }
 
+/// Each stream receiver holds two descriptors of its socket (see
+/// `server::fanout`), so the soft limit (often 1024) is raised to the hard
+/// limit at start; the result is logged.
+fn raise_descriptor_limit() {
+    match rlimit::increase_nofile_limit(u64::MAX) {
+        Ok(n) => tracing::info!("open-file limit: {n}"),
+        Err(e) => tracing::warn!("could not raise the open-file limit: {e}"),
+    }
+}
+
 /// Runs the server.
 pub fn run(args: ServeArgs) -> Result<(), super::CliError> {
+    raise_descriptor_limit();
     let mut rt = tokio::runtime::Builder::new_multi_thread();
     if let Some(n) = args.io_threads {
         rt.worker_threads(n.max(1));

@@ -19,6 +19,7 @@ use super::metrics::Metrics;
 use bytes::Bytes;
 use std::collections::VecDeque;
 use std::future::poll_fn;
+use std::io::Write;
 use std::sync::atomic::{AtomicBool, AtomicU32, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::task::Poll;
@@ -225,6 +226,12 @@ impl Channel {
 
 struct Slot {
     conn: Arc<Conn>,
+    /// A second descriptor of the same socket (`dup`), written directly for
+    /// the first attempt at each frame. It skips tokio's readiness record,
+    /// a cache miss per socket per frame; any write that cannot complete
+    /// falls back to `conn.stream`, so readiness is cleared and waited for
+    /// by tokio as usual.
+    direct: Option<std::net::TcpStream>,
     delta: bool,
     /// Frame being written and how many bytes of it are out.
     writing: Option<(Bytes, usize)>,
@@ -247,7 +254,23 @@ impl Slot {
         let (mut sent, mut skipped) = (0, 0);
         loop {
             if let Some((buf, off)) = &mut self.writing {
-                match self.conn.stream.try_write(&buf[*off..]) {
+                let attempt = match (&self.direct, *off == 0 && self.blocked_since.is_none()) {
+                    (Some(direct), true) => match (&mut &*direct).write(buf) {
+                        // A full write needs no readiness bookkeeping; a short
+                        // write or a full buffer goes through tokio next turn.
+                        Ok(n) if n == buf.len() => Ok(n),
+                        Ok(n) => {
+                            *off = n;
+                            continue;
+                        }
+                        Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
+                            self.conn.stream.try_write(buf)
+                        }
+                        Err(e) => Err(e),
+                    },
+                    _ => self.conn.stream.try_write(&buf[*off..]),
+                };
+                match attempt {
                     Ok(n) => {
                         *off += n;
                         self.blocked_since = None;
@@ -368,8 +391,13 @@ impl Shard {
     fn command(&mut self, cmd: Cmd) {
         match cmd {
             Cmd::Add { conn, first, delta } => {
+                let direct = socket2::SockRef::from(&conn.stream)
+                    .try_clone()
+                    .ok()
+                    .map(std::net::TcpStream::from);
                 self.slots.push(Slot {
                     conn,
+                    direct,
                     delta,
                     writing: None,
                     queue: first.into(),

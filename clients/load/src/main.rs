@@ -66,6 +66,12 @@ pub struct Args {
     /// `mimic` (this server) or `anchor` (the yardstick server).
     #[arg(long, default_value = "mimic")]
     pub protocol: String,
+    /// After events, keep polling without sleeping for this many µs before
+    /// blocking again (0 = always block). Spinning through a frame's burst
+    /// saves a wake-up per message, for this process and for the sender
+    /// side of loopback, which otherwise pays to wake a sleeping reader.
+    #[arg(long, default_value_t = 200)]
+    pub spin_us: u64,
     /// Payload bytes per frame for `--protocol anchor`.
     #[arg(long, default_value_t = 3000)]
     pub size: usize,
@@ -178,12 +184,19 @@ fn receiver_thread(
     let mut buf = vec![0u8; 64 * 1024];
     let mut lat = Vec::with_capacity(1 << 16);
     let (w0, w1) = (shared.window.start_us, shared.window.end_us);
+    let spin = Duration::from_micros(args.spin_us);
+    let mut last_event = Instant::now();
     while !shared.stop.load(Ordering::Relaxed) {
-        if poll
-            .poll(&mut events, Some(Duration::from_millis(50)))
-            .is_err()
-        {
+        let timeout = if last_event.elapsed() < spin {
+            Duration::ZERO
+        } else {
+            Duration::from_millis(50)
+        };
+        if poll.poll(&mut events, Some(timeout)).is_err() {
             continue;
+        }
+        if !events.is_empty() {
+            last_event = Instant::now();
         }
         for ev in events.iter() {
             let Some((sock, scan, got)) = socks.get_mut(ev.token().0) else {
@@ -213,6 +226,11 @@ fn receiver_thread(
                                 }
                             }
                         });
+                        // A short read drained the socket (epoll(7), stream
+                        // sockets): the next byte raises a new edge.
+                        if n < buf.len() {
+                            break;
+                        }
                     }
                     Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => break,
                     Err(_) => break,
