@@ -16,6 +16,7 @@ pub mod feature;
 pub mod message;
 pub mod quant;
 pub mod session;
+pub mod wsframe;
 
 pub use feature::{FeatureId, ParseFeatureIdError};
 pub use message::*;

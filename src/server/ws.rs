@@ -9,6 +9,7 @@
 
 use base64::Engine;
 use bytes::{Buf, Bytes, BytesMut};
+use mimic_proto::wsframe;
 use sha1::{Digest, Sha1};
 
 /// The `Sec-WebSocket-Accept` value for a client's `Sec-WebSocket-Key` (RFC 6455 §4.2.2).
@@ -19,34 +20,11 @@ pub fn accept_key(client_key: &[u8]) -> String {
     base64::engine::general_purpose::STANDARD.encode(h.finalize())
 }
 
-/// Frame opcodes (RFC 6455 §5.2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Opcode {
-    Continuation = 0,
-    Text = 1,
-    Binary = 2,
-    Close = 8,
-    Ping = 9,
-    Pong = 10,
-}
+pub use mimic_proto::wsframe::{client_frame, Opcode};
 
 /// A complete server frame: header then payload, ready to write.
 pub fn frame(op: Opcode, payload: &[u8]) -> Bytes {
-    let mut out = BytesMut::with_capacity(payload.len() + 10);
-    out.extend_from_slice(&[0x80 | op as u8]);
-    match payload.len() {
-        n @ 0..=125 => out.extend_from_slice(&[n as u8]),
-        n @ 126..=0xffff => {
-            out.extend_from_slice(&[126]);
-            out.extend_from_slice(&(n as u16).to_be_bytes());
-        }
-        n => {
-            out.extend_from_slice(&[127]);
-            out.extend_from_slice(&(n as u64).to_be_bytes());
-        }
-    }
-    out.extend_from_slice(payload);
-    out.freeze()
+    Bytes::from(mimic_proto::wsframe::server_frame(op, payload))
 }
 
 /// A close frame with a status code and a reason (truncated to fit 125 bytes).
@@ -185,34 +163,14 @@ impl Parser {
         if b[0] & 0x70 != 0 {
             return Err(WsError::BadOpcode(b[0]));
         }
-        let op = match b[0] & 0x0f {
-            0 => Opcode::Continuation,
-            1 => Opcode::Text,
-            2 => Opcode::Binary,
-            8 => Opcode::Close,
-            9 => Opcode::Ping,
-            10 => Opcode::Pong,
-            other => return Err(WsError::BadOpcode(other)),
-        };
+        let op = Opcode::from_bits(b[0]).ok_or(WsError::BadOpcode(b[0] & 0x0f))?;
         if b[1] & 0x80 == 0 {
             return Err(WsError::Unmasked);
         }
-        let (len, mut at) = match b[1] & 0x7f {
-            126 => {
-                if b.len() < 4 {
-                    return Ok(None);
-                }
-                (u16::from_be_bytes([b[2], b[3]]) as u64, 4)
-            }
-            127 => {
-                if b.len() < 10 {
-                    return Ok(None);
-                }
-                let mut n = [0u8; 8];
-                n.copy_from_slice(&b[2..10]);
-                (u64::from_be_bytes(n), 10)
-            }
-            n => (n as u64, 2),
+        // Header without the mask key, then the key.
+        let mut at = wsframe::header_len(b[1]) - 4;
+        let Some(len) = b.get(..at).and_then(wsframe::payload_len) else {
+            return Ok(None);
         };
         let control = matches!(op, Opcode::Close | Opcode::Ping | Opcode::Pong);
         if control && (len > 125 || !fin) {
@@ -245,25 +203,6 @@ fn data_message(op: Opcode, payload: Bytes) -> Incoming {
     } else {
         Incoming::Binary(payload)
     }
-}
-
-/// A masked client frame (for tests and the load tool).
-pub fn client_frame(op: Opcode, fin: bool, payload: &[u8], mask: [u8; 4]) -> Vec<u8> {
-    let mut out = vec![(if fin { 0x80 } else { 0 }) | op as u8];
-    match payload.len() {
-        n @ 0..=125 => out.push(0x80 | n as u8),
-        n @ 126..=0xffff => {
-            out.push(0x80 | 126);
-            out.extend_from_slice(&(n as u16).to_be_bytes());
-        }
-        n => {
-            out.push(0x80 | 127);
-            out.extend_from_slice(&(n as u64).to_be_bytes());
-        }
-    }
-    out.extend_from_slice(&mask);
-    out.extend(payload.iter().enumerate().map(|(i, b)| b ^ mask[i & 3]));
-    out
 }
 
 #[cfg(test)]

@@ -111,7 +111,7 @@ fn hello_frame(role: Role, room: &str, model: &str, output: Option<Output>) -> V
         model: model.into(),
         output,
     });
-    ws::client_frame(2, &to_binary(&msg))
+    ws::client_frame(&to_binary(&msg))
 }
 
 fn room_name(r: usize) -> String {
@@ -306,7 +306,7 @@ fn sender_thread(args: Args, shared: Arc<Shared>, ready: Arc<Barrier>) {
         let frame = if anchor {
             payload[0..8].copy_from_slice(&(seq[r] as u64).to_le_bytes());
             payload[8..16].copy_from_slice(&(ts * 1000).to_le_bytes());
-            ws::client_frame(2, &payload)
+            ws::client_frame(&payload)
         } else {
             let t = seq[r] as f32 * 0.2;
             let msg = ClientMessage::Frame(SenderFrame {
@@ -319,7 +319,7 @@ fn sender_thread(args: Args, shared: Arc<Shared>, ready: Arc<Barrier>) {
                     gaze: None,
                 },
             });
-            ws::client_frame(2, &to_binary(&msg))
+            ws::client_frame(&to_binary(&msg))
         };
         let _ = sock.set_nonblocking(false);
         if sock.write_all(&frame).is_err() {

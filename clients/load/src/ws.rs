@@ -3,6 +3,7 @@
 //! frame scanner that keeps only the first bytes of each payload (where the
 //! frame header with sequence number and timestamp lives).
 
+use mimic_proto::wsframe;
 use std::io::{Read, Write};
 use std::net::TcpStream;
 use std::time::Duration;
@@ -33,25 +34,14 @@ pub fn handshake(stream: &mut TcpStream, host: &str, path: &str) -> std::io::Res
     stream.set_read_timeout(None)
 }
 
-/// A masked client frame (binary unless `opcode` says otherwise).
-pub fn client_frame(opcode: u8, payload: &[u8]) -> Vec<u8> {
-    let mask = [0x5a, 0x17, 0xc3, 0x88];
-    let mut out = Vec::with_capacity(payload.len() + 14);
-    out.push(0x80 | opcode);
-    match payload.len() {
-        n @ 0..=125 => out.push(0x80 | n as u8),
-        n @ 126..=0xffff => {
-            out.push(0x80 | 126);
-            out.extend_from_slice(&(n as u16).to_be_bytes());
-        }
-        n => {
-            out.push(0x80 | 127);
-            out.extend_from_slice(&(n as u64).to_be_bytes());
-        }
-    }
-    out.extend_from_slice(&mask);
-    out.extend(payload.iter().enumerate().map(|(i, b)| b ^ mask[i & 3]));
-    out
+/// A masked, final binary client frame.
+pub fn client_frame(payload: &[u8]) -> Vec<u8> {
+    wsframe::client_frame(
+        wsframe::Opcode::Binary,
+        true,
+        payload,
+        [0x5a, 0x17, 0xc3, 0x88],
+    )
 }
 
 /// Bytes of each payload kept for inspection.
@@ -81,19 +71,12 @@ impl Scanner {
                 if self.hdr_len < 2 {
                     continue;
                 }
-                let need = match self.hdr[1] & 0x7f {
-                    126 => 4,
-                    127 => 10,
-                    _ => 2,
-                };
+                // Server frames are unmasked: at most 10 header bytes.
+                let need = wsframe::header_len(self.hdr[1] & 0x7f);
                 if self.hdr_len < need {
                     continue;
                 }
-                let len = match need {
-                    4 => u16::from_be_bytes([self.hdr[2], self.hdr[3]]) as u64,
-                    10 => u64::from_be_bytes(self.hdr[2..10].try_into().unwrap_or([0; 8])),
-                    _ => (self.hdr[1] & 0x7f) as u64,
-                };
+                let len = wsframe::payload_len(&self.hdr[..need]).unwrap_or(0);
                 self.opcode = self.hdr[0] & 0x0f;
                 self.hdr_len = 0;
                 self.remaining = len;
