@@ -100,6 +100,11 @@ impl Metrics {
                 &self.frames_stale,
             ),
             (
+                "mimic_inputs_skipped_total",
+                "Sender frames superseded before a room posed them (latest input wins).",
+                &self.inputs_skipped,
+            ),
+            (
                 "mimic_frames_out_total",
                 "Frames written to receivers.",
                 &self.frames_out,
@@ -166,7 +171,9 @@ mod tests {
         m.render_seconds.observe(Duration::from_micros(300));
         m.render_seconds.observe(Duration::from_millis(20));
         m.frames_out.fetch_add(5, Ordering::Relaxed);
+        m.inputs_skipped.fetch_add(3, Ordering::Relaxed);
         let text = m.render();
+        assert!(text.contains("mimic_inputs_skipped_total 3\n"));
         assert!(text.contains("mimic_render_seconds_bucket{le=\"0.0005\"} 1\n"));
         assert!(text.contains("mimic_render_seconds_bucket{le=\"0.025\"} 2\n"));
         assert!(text.contains("mimic_render_seconds_bucket{le=\"+Inf\"} 2\n"));

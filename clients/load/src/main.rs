@@ -70,6 +70,7 @@ pub struct Args {
     /// blocking again (0 = always block). Spinning through a frame's burst
     /// saves a wake-up per message, for this process and for the sender
     /// side of loopback, which otherwise pays to wake a sleeping reader.
+    /// Empty polls yield the core, so spinning never delays the server.
     #[arg(long, default_value_t = 200)]
     pub spin_us: u64,
     /// Payload bytes per frame for `--protocol anchor`.
@@ -197,6 +198,9 @@ fn receiver_thread(
         }
         if !events.is_empty() {
             last_event = Instant::now();
+        } else if timeout.is_zero() {
+            // Spinning: give the core to the server if it wants it.
+            std::thread::yield_now();
         }
         for ev in events.iter() {
             let Some((sock, scan, got)) = socks.get_mut(ev.token().0) else {
