@@ -45,19 +45,15 @@ async fn a_stuck_receiver_drops_frames_and_costs_the_others_nothing() {
     cfg.receiver_send_buffer = 4096;
     let server = TestServer::start(cfg).await;
     let id = upload_model(server.addr, &test_face()).await;
-    let mut fast = connect(server.addr).await;
-    send(
-        &mut fast,
-        &hello(
-            Role::Receiver,
-            "slow",
-            &id,
-            Some(Output::Vertices { delta: true }),
-        ),
+    let mut fast = join(
+        server.addr,
+        Role::Receiver,
+        "slow",
+        &id,
+        Some(Output::Vertices { delta: true }),
     )
     .await;
-    let mut tx = connect(server.addr).await;
-    send(&mut tx, &hello(Role::Sender, "slow", &id, None)).await;
+    let mut tx = join(server.addr, Role::Sender, "slow", &id, None).await;
     assert!(matches!(
         recv_msg(&mut tx).await.unwrap(),
         ServerMessage::Welcome(_)

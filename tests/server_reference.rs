@@ -110,15 +110,12 @@ async fn photo_model_is_built_corrected_and_animated_over_the_network() {
     // Stream a real FAP file to a vertex and a frame receiver.
     let fap_text = std::fs::read_to_string(faps.join("xface__joy.fap")).unwrap();
     let fap = mimic::anim::parse_fap(&fap_text).unwrap();
-    let mut vr = connect(server.addr).await;
-    send(
-        &mut vr,
-        &hello(
-            Role::Receiver,
-            "ref",
-            &id,
-            Some(Output::Vertices { delta: true }),
-        ),
+    let mut vr = join(
+        server.addr,
+        Role::Receiver,
+        "ref",
+        &id,
+        Some(Output::Vertices { delta: true }),
     )
     .await;
     let mut fr = connect(server.addr).await;
@@ -129,8 +126,7 @@ async fn photo_model_is_built_corrected_and_animated_over_the_network() {
         format: ImageFormat::Jpeg { quality: 80 },
     };
     send(&mut fr, &hello(Role::Receiver, "ref", &id, Some(frames))).await;
-    let mut tx = connect(server.addr).await;
-    send(&mut tx, &hello(Role::Sender, "ref", &id, None)).await;
+    let mut tx = join(server.addr, Role::Sender, "ref", &id, None).await;
     assert!(matches!(
         recv_msg(&mut tx).await.unwrap(),
         ServerMessage::Welcome(_)

@@ -35,15 +35,12 @@ async fn vertices_and_frames_follow_the_sender_in_one_room() {
     let server = TestServer::start(config("stream")).await;
     let id = upload_model(server.addr, &test_face()).await;
 
-    let mut vr = connect(server.addr).await;
-    send(
-        &mut vr,
-        &hello(
-            Role::Receiver,
-            "call",
-            &id,
-            Some(Output::Vertices { delta: true }),
-        ),
+    let mut vr = join(
+        server.addr,
+        Role::Receiver,
+        "call",
+        &id,
+        Some(Output::Vertices { delta: true }),
     )
     .await;
     let mut vs = ClientSession::new();
@@ -74,8 +71,7 @@ async fn vertices_and_frames_follow_the_sender_in_one_room() {
         ServerMessage::Welcome(_)
     ));
 
-    let mut tx = connect(server.addr).await;
-    send(&mut tx, &hello(Role::Sender, "call", &id, None)).await;
+    let mut tx = join(server.addr, Role::Sender, "call", &id, None).await;
     assert!(matches!(
         recv_msg(&mut tx).await.unwrap(),
         ServerMessage::Welcome(Welcome {
@@ -195,23 +191,23 @@ async fn protocol_violations_get_typed_errors_and_close_codes() {
     expect_error(&mut ws, ErrorCode::UnsupportedVersion).await;
 
     // An unknown model.
-    let mut ws = connect(server.addr).await;
-    send(
-        &mut ws,
-        &hello(Role::Sender, "r2", "aaaaaaaaaaaaaaaaaaaaaaaaaa", None),
+    let mut ws = join(
+        server.addr,
+        Role::Sender,
+        "r2",
+        "aaaaaaaaaaaaaaaaaaaaaaaaaa",
+        None,
     )
     .await;
     expect_error(&mut ws, ErrorCode::UnknownModel).await;
 
     // A second sender in a room.
-    let mut first = connect(server.addr).await;
-    send(&mut first, &hello(Role::Sender, "r3", &id, None)).await;
+    let mut first = join(server.addr, Role::Sender, "r3", &id, None).await;
     assert!(matches!(
         recv_msg(&mut first).await.unwrap(),
         ServerMessage::Welcome(_)
     ));
-    let mut second = connect(server.addr).await;
-    send(&mut second, &hello(Role::Sender, "r3", &id, None)).await;
+    let mut second = join(server.addr, Role::Sender, "r3", &id, None).await;
     expect_error(&mut second, ErrorCode::SenderTaken).await;
 
     // Oversized message.
@@ -247,15 +243,12 @@ async fn protocol_violations_get_typed_errors_and_close_codes() {
 async fn shutdown_tells_receivers_the_server_is_going_away() {
     let server = TestServer::start(config("shutdown")).await;
     let id = upload_model(server.addr, &test_face()).await;
-    let mut vr = connect(server.addr).await;
-    send(
-        &mut vr,
-        &hello(
-            Role::Receiver,
-            "bye",
-            &id,
-            Some(Output::Vertices { delta: false }),
-        ),
+    let mut vr = join(
+        server.addr,
+        Role::Receiver,
+        "bye",
+        &id,
+        Some(Output::Vertices { delta: false }),
     )
     .await;
     assert!(matches!(
@@ -277,15 +270,12 @@ async fn shutdown_tells_receivers_the_server_is_going_away() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn fap_and_arkit_input_move_the_builtin_face() {
     let server = TestServer::start(config("fap")).await;
-    let mut vr = connect(server.addr).await;
-    send(
-        &mut vr,
-        &hello(
-            Role::Receiver,
-            "fap",
-            "builtin",
-            Some(Output::Vertices { delta: false }),
-        ),
+    let mut vr = join(
+        server.addr,
+        Role::Receiver,
+        "fap",
+        "builtin",
+        Some(Output::Vertices { delta: false }),
     )
     .await;
     let mut vs = ClientSession::new();
@@ -294,8 +284,7 @@ async fn fap_and_arkit_input_move_the_builtin_face() {
         vs.on_message(recv_msg(&mut vr).await.unwrap()).unwrap(),
         ClientEvent::ModelInit
     );
-    let mut tx = connect(server.addr).await;
-    send(&mut tx, &hello(Role::Sender, "fap", "builtin", None)).await;
+    let mut tx = join(server.addr, Role::Sender, "fap", "builtin", None).await;
     assert!(matches!(
         recv_msg(&mut tx).await.unwrap(),
         ServerMessage::Welcome(_)

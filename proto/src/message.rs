@@ -92,6 +92,20 @@ pub struct Hello {
     pub output: Option<Output>,
 }
 
+impl Hello {
+    /// A hello speaking exactly this crate's [`PROTOCOL_VERSION`].
+    pub fn current(role: Role, room: &str, model: &str, output: Option<Output>) -> Hello {
+        Hello {
+            version_min: PROTOCOL_VERSION,
+            version_max: PROTOCOL_VERSION,
+            role,
+            room: room.into(),
+            model: model.into(),
+            output,
+        }
+    }
+}
+
 /// One animation input. All kinds become one face state on the server.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

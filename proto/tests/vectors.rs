@@ -181,54 +181,53 @@ fn row(name: &str, bin: &[u8], json: &str) -> String {
     format!("| `{name}` | `{}` | `{json}` |", hex(bin))
 }
 
-#[test]
-fn client_vectors_match_protocol_md_and_round_trip() {
+/// Asserts every example's table row is in PROTOCOL.md and that each
+/// example decodes back from both its binary and its JSON form.
+fn check_vectors<M: PartialEq + std::fmt::Debug, E: std::fmt::Debug>(
+    examples: Vec<(&str, M)>,
+    encode: impl Fn(&M) -> (Vec<u8>, String),
+    decode_binary: impl Fn(&[u8]) -> Result<M, E>,
+    decode_json: impl Fn(&str) -> Result<M, E>,
+) {
     let md = protocol_md();
-    let lines: Vec<String> = client_examples()
+    let missing: Vec<String> = examples
         .iter()
-        .map(|(name, msg)| row(name, &to_binary(msg), &to_json(msg)))
+        .map(|(name, msg)| {
+            let (bin, json) = encode(msg);
+            row(name, &bin, &json)
+        })
+        .filter(|l| !md.contains(l.as_str()))
         .collect();
-    let missing: Vec<&String> = lines.iter().filter(|l| !md.contains(l.as_str())).collect();
     assert!(
         missing.is_empty(),
         "PROTOCOL.md lacks or differs for these vectors:\n{}",
-        missing
-            .iter()
-            .map(|l| l.as_str())
-            .collect::<Vec<_>>()
-            .join("\n")
+        missing.join("\n")
     );
-    for (name, msg) in client_examples() {
-        let bin = to_binary(&msg);
-        let json = to_json(&msg);
-        assert_eq!(decode_client_binary(&bin).unwrap(), msg, "{name} binary");
-        assert_eq!(decode_client_json(&json).unwrap(), msg, "{name} json");
+    for (name, msg) in examples {
+        let (bin, json) = encode(&msg);
+        assert_eq!(decode_binary(&bin).unwrap(), msg, "{name} binary");
+        assert_eq!(decode_json(&json).unwrap(), msg, "{name} json");
     }
 }
 
 #[test]
-fn server_vectors_match_protocol_md_and_round_trip() {
-    let md = protocol_md();
-    let lines: Vec<String> = server_examples()
-        .iter()
-        .map(|(name, msg)| row(name, &to_binary(msg), &to_json(msg)))
-        .collect();
-    let missing: Vec<&String> = lines.iter().filter(|l| !md.contains(l.as_str())).collect();
-    assert!(
-        missing.is_empty(),
-        "PROTOCOL.md lacks or differs for these vectors:\n{}",
-        missing
-            .iter()
-            .map(|l| l.as_str())
-            .collect::<Vec<_>>()
-            .join("\n")
+fn client_vectors_match_protocol_md_and_round_trip() {
+    check_vectors(
+        client_examples(),
+        |m| (to_binary(m), to_json(m)),
+        decode_client_binary,
+        decode_client_json,
     );
-    for (name, msg) in server_examples() {
-        let bin = to_binary(&msg);
-        let json = to_json(&msg);
-        assert_eq!(decode_server_binary(&bin).unwrap(), msg, "{name} binary");
-        assert_eq!(decode_server_json(&json).unwrap(), msg, "{name} json");
-    }
+}
+
+#[test]
+fn server_vectors_match_protocol_md_and_round_trip() {
+    check_vectors(
+        server_examples(),
+        |m| (to_binary(m), to_json(m)),
+        decode_server_binary,
+        decode_server_json,
+    );
 }
 
 #[test]

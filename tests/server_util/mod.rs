@@ -206,15 +206,21 @@ pub async fn connect(addr: SocketAddr) -> Ws {
     ws
 }
 
+/// Connects and sends a hello with these fields.
+pub async fn join(
+    addr: SocketAddr,
+    role: Role,
+    room: &str,
+    model: &str,
+    output: Option<Output>,
+) -> Ws {
+    let mut ws = connect(addr).await;
+    send(&mut ws, &hello(role, room, model, output)).await;
+    ws
+}
+
 pub fn hello(role: Role, room: &str, model: &str, output: Option<Output>) -> ClientMessage {
-    ClientMessage::Hello(Hello {
-        version_min: 1,
-        version_max: 1,
-        role,
-        room: room.into(),
-        model: model.into(),
-        output,
-    })
+    ClientMessage::Hello(Hello::current(role, room, model, output))
 }
 
 pub async fn send(ws: &mut Ws, msg: &ClientMessage) {

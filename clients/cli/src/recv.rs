@@ -8,9 +8,7 @@
 use crate::net::{self, Incoming, NetError};
 use crate::stats::{unix_micros, GapCounter, Latency, LatencySummary, Traffic};
 use mimic_proto::session::{ClientEvent, ClientSession};
-use mimic_proto::{
-    ClientMessage, Hello, ImageFormat, Output, Role, ServerMessage, Stats, PROTOCOL_VERSION,
-};
+use mimic_proto::{ClientMessage, Hello, ImageFormat, Output, Role, ServerMessage, Stats};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -113,14 +111,12 @@ pub async fn run(opts: &RecvOptions) -> Result<RecvReport, NetError> {
     let mut socket = net::connect(&opts.server).await?;
     net::send(
         &mut socket,
-        &ClientMessage::Hello(Hello {
-            version_min: PROTOCOL_VERSION,
-            version_max: PROTOCOL_VERSION,
-            role: Role::Receiver,
-            room: opts.room.clone(),
-            model: opts.model.clone(),
-            output: Some(opts.output),
-        }),
+        &ClientMessage::Hello(Hello::current(
+            Role::Receiver,
+            &opts.room,
+            &opts.model,
+            Some(opts.output),
+        )),
     )
     .await?;
     let mut session = ClientSession::new();

@@ -7,9 +7,7 @@ use crate::net::{self, Incoming, NetError};
 use crate::playlist::Playlist;
 use crate::stats::{unix_micros, Traffic};
 use futures_util::StreamExt;
-use mimic_proto::{
-    ClientMessage, Hello, Role, SenderFrame, ServerMessage, Stats, PROTOCOL_VERSION,
-};
+use mimic_proto::{ClientMessage, Hello, Role, SenderFrame, ServerMessage, Stats};
 use std::time::Duration;
 use tokio::time::Instant;
 
@@ -76,14 +74,7 @@ pub async fn run(opts: &SendOptions, playlist: &Playlist) -> Result<SendReport, 
     let mut socket = net::connect(&opts.server).await?;
     net::send(
         &mut socket,
-        &ClientMessage::Hello(Hello {
-            version_min: PROTOCOL_VERSION,
-            version_max: PROTOCOL_VERSION,
-            role: Role::Sender,
-            room: opts.room.clone(),
-            model: opts.model.clone(),
-            output: None,
-        }),
+        &ClientMessage::Hello(Hello::current(Role::Sender, &opts.room, &opts.model, None)),
     )
     .await?;
     net::expect_welcome(&mut socket).await?;

@@ -104,14 +104,7 @@ fn connect(args: &Args, path: &str) -> std::io::Result<TcpStream> {
 }
 
 fn hello_frame(role: Role, room: &str, model: &str, output: Option<Output>) -> Vec<u8> {
-    let msg = ClientMessage::Hello(Hello {
-        version_min: 1,
-        version_max: 1,
-        role,
-        room: room.into(),
-        model: model.into(),
-        output,
-    });
+    let msg = ClientMessage::Hello(Hello::current(role, room, model, output));
     ws::client_frame(&to_binary(&msg))
 }
 
