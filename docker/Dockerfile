@@ -1,26 +1,28 @@
+# syntax=docker/dockerfile:1
 # Mimic server image: multi-stage build, non-root runtime, health check.
 # Build from the repository root:  docker build -f docker/Dockerfile -t mimic .
 # (Needs a Docker engine; this file was written on a machine without one and
 #  has not been built there — see docker/README.md.)
 
 # --- build stage -------------------------------------------------------------
+# The cache mounts need BuildKit (the default builder since Docker 23); they
+# keep the crate registry and the target directory between builds, so an edit
+# rebuilds only the crates it touches.
 FROM rust:1-slim-bookworm AS build
 WORKDIR /src
-# Manifests first so dependency builds are cached between source edits.
-COPY Cargo.toml Cargo.lock build.rs ./
-COPY proto/Cargo.toml proto/Cargo.toml
-COPY clients/cli/Cargo.toml clients/cli/Cargo.toml
-COPY clients/load/Cargo.toml clients/load/Cargo.toml
 COPY . .
-RUN cargo build --release --locked -p mimic --bin mimic \
- && strip target/release/mimic
+RUN --mount=type=cache,target=/usr/local/cargo/registry \
+    --mount=type=cache,target=/src/target \
+    cargo build --release --locked -p mimic --bin mimic \
+ && strip target/release/mimic \
+ && cp target/release/mimic /usr/local/bin/mimic
 
 # --- runtime stage -----------------------------------------------------------
 FROM debian:bookworm-slim
 RUN groupadd --system --gid 10001 mimic \
  && useradd --system --uid 10001 --gid mimic --home-dir /data --shell /usr/sbin/nologin mimic \
  && mkdir -p /data && chown mimic:mimic /data
-COPY --from=build /src/target/release/mimic /usr/local/bin/mimic
+COPY --from=build /usr/local/bin/mimic /usr/local/bin/mimic
 USER mimic:mimic
 ENV MIMIC_ADDR=0.0.0.0:8080 \
     MIMIC_DATA=/data \
