@@ -1,8 +1,9 @@
 # syntax=docker/dockerfile:1
 # Mimic server image: multi-stage build, non-root runtime, health check.
 # Build from the repository root:  docker build -f docker/Dockerfile -t mimic .
-# (Needs a Docker engine; this file was written on a machine without one and
-#  has not been built there — see docker/README.md.)
+# (Needs a Docker engine; none was available where this was written, so the
+#  image itself is unbuilt. docker/check-runtime.sh checks the runtime stage
+#  without one — see docker/README.md.)
 
 # --- build stage -------------------------------------------------------------
 # The cache mounts need BuildKit (the default builder since Docker 23); they
