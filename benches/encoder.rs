@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use image::{ImageFormat, Rgb, RgbImage};
-use mimic::encoder::{self, EncodeOptions};
+use mimic::encoder::{self, correct, intake, EncodeOptions, View};
 
 fn jpeg(img: &RgbImage) -> Vec<u8> {
     let mut v = Vec::new();
@@ -34,6 +34,7 @@ fn bench(c: &mut Criterion) {
         c.bench_function("encode_pair london 001 (1350x1350 JPEG pair)", |b| {
             b.iter(|| encoder::encode_pair(&front, &profile, &opts))
         });
+        stages(c, &front, &profile, &opts);
     }
     let blank = jpeg(&RgbImage::from_pixel(1350, 1350, Rgb([200, 200, 200])));
     c.bench_function("encode_pair blank wall 1350x1350", |b| {
@@ -47,6 +48,26 @@ fn bench(c: &mut Criterion) {
     c.bench_function("encode_pair noise 1350x1350", |b| {
         b.iter(|| encoder::encode_pair(&noise, &noise, &opts))
     });
+}
+
+/// Stage timings of one pair: decoding to the working image, then the
+/// analysis (segmentation and point search) of each view.
+fn stages(c: &mut Criterion, front: &[u8], profile: &[u8], opts: &EncodeOptions) {
+    let decode = |bytes: &[u8], view| {
+        intake::decode(bytes, view, opts.max_pixels, opts.working_size).unwrap()
+    };
+    c.bench_function("stage decode front (to working image)", |b| {
+        b.iter(|| decode(front, View::Front))
+    });
+    for (name, bytes, view) in [
+        ("front", front, View::Front),
+        ("profile", profile, View::Profile),
+    ] {
+        let work = decode(bytes, view);
+        c.bench_function(&format!("stage analyse {name} (decoded)"), |b| {
+            b.iter(|| correct::analyse_work(work.clone(), view, opts).unwrap())
+        });
+    }
 }
 
 criterion_group!(benches, bench);

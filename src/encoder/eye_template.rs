@@ -23,44 +23,52 @@ pub struct EyeFit {
     pub quality: f32,
 }
 
-fn mean_disk(p: &Plane, c: [f32; 2], r0: f32, r1: f32) -> f32 {
-    let mut s = 0.0;
-    let mut n = 0.0;
+/// Pixel offsets whose distance from the centre lies in [r0, r1].
+fn annulus(r0: f32, r1: f32) -> Vec<(isize, isize)> {
     let rr = r1.ceil() as isize;
+    let mut v = Vec::new();
     for dy in -rr..=rr {
         for dx in -rr..=rr {
             let d = ((dx * dx + dy * dy) as f32).sqrt();
             if d >= r0 && d <= r1 {
-                s += p.at(c[0] as isize + dx, c[1] as isize + dy);
-                n += 1.0;
+                v.push((dx, dy));
             }
         }
     }
-    if n > 0.0 {
-        s / n
-    } else {
-        0.0
+    v
+}
+
+/// Mean of `p` over `offsets` around the pixel containing `c` (0 when empty).
+fn mean_at(p: &Plane, c: [f32; 2], offsets: &[(isize, isize)]) -> f32 {
+    if offsets.is_empty() {
+        return 0.0;
     }
+    let (cx, cy) = (c[0] as isize, c[1] as isize);
+    let s: f32 = offsets.iter().map(|&(dx, dy)| p.at(cx + dx, cy + dy)).sum();
+    s / offsets.len() as f32
 }
 
 /// Refines a pupil estimate: the circle (centre within ±`search` px, radius in
-/// 0.7–1.3 × `r_guess`) whose inside is darkest relative to the ring around it.
+/// 0.75–1.2 × `r_guess`) whose inside is darkest relative to the ring around it.
 pub fn fit_iris(gray: &Plane, guess: [f32; 2], r_guess: f32, search: f32) -> ([f32; 2], f32, f32) {
-    let mut best = (f32::MAX, guess, r_guess);
+    let radii: Vec<(f32, Vec<(isize, isize)>, Vec<(isize, isize)>)> = (0..4)
+        .map(|k| {
+            let r = r_guess * (0.75 + 0.15 * k as f32);
+            (r, annulus(0.0, r), annulus(r * 1.15, r * 1.6))
+        })
+        .collect();
+    let mut best = (f32::MAX, guess, 0usize);
     let s = search.max(1.0) as isize;
     let step = ((s as f32) / 6.0).max(1.0) as isize;
     let mut dy = -s;
     while dy <= s {
         let mut dx = -s;
         while dx <= s {
-            for k in 0..4 {
-                let r = r_guess * (0.75 + 0.15 * k as f32);
-                let c = [guess[0] + dx as f32, guess[1] + dy as f32];
-                let inner = mean_disk(gray, c, 0.0, r);
-                let ring = mean_disk(gray, c, r * 1.15, r * 1.6);
-                let e = inner - ring;
+            let c = [guess[0] + dx as f32, guess[1] + dy as f32];
+            for (k, (_, inner, ring)) in radii.iter().enumerate() {
+                let e = mean_at(gray, c, inner) - mean_at(gray, c, ring);
                 if e < best.0 {
-                    best = (e, c, r);
+                    best = (e, c, k);
                 }
             }
             dx += step;
@@ -69,17 +77,17 @@ pub fn fit_iris(gray: &Plane, guess: [f32; 2], r_guess: f32, search: f32) -> ([f
     }
     // Second, finer pass around the coarse optimum.
     let coarse = best;
+    let (_, inner, ring) = &radii[coarse.2];
     for dy in -step..=step {
         for dx in -step..=step {
             let c = [coarse.1[0] + dx as f32, coarse.1[1] + dy as f32];
-            let r = coarse.2;
-            let e = mean_disk(gray, c, 0.0, r) - mean_disk(gray, c, r * 1.15, r * 1.6);
+            let e = mean_at(gray, c, inner) - mean_at(gray, c, ring);
             if e < best.0 {
-                best = (e, c, r);
+                best = (e, c, coarse.2);
             }
         }
     }
-    (best.1, best.2, -best.0)
+    (best.1, radii[best.2].0, -best.0)
 }
 
 /// Fits the lid parabolas around a known iris. `valley` is a plane that is

@@ -310,16 +310,8 @@ pub fn locate(
 fn eyes(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], r: f32, refine: bool, out: &mut Found) {
     let theta = fr.e1[1].atan2(fr.e1[0]);
     let local = c.gray.box_blur((0.08 * fr.d).max(2.0) as usize);
+    // Valley term: local mean minus the lightly blurred gray.
     let mut valley = c.gray.clone();
-    for (v, (g, m)) in valley
-        .data
-        .iter_mut()
-        .zip(c.blur.data.iter().zip(&local.data))
-    {
-        let _ = g;
-        *v = (m - *v).max(0.0);
-    }
-    // Use the lightly blurred gray for the valley term.
     for (v, (b, m)) in valley
         .data
         .iter_mut()

@@ -84,8 +84,19 @@ pub fn decode(
     reader.limits(limits);
     let mut decoder = reader.into_decoder().map_err(|e| classify(e, view))?;
     let (w, h) = decoder.dimensions();
-    let pixels = u64::from(w) * u64::from(h);
-    if pixels > max_pixels {
+    check_size(view, w, h, max_pixels)?;
+    let orientation = decoder
+        .orientation()
+        .unwrap_or(image::metadata::Orientation::NoTransforms);
+    let mut img = image::DynamicImage::from_decoder(decoder).map_err(|e| classify(e, view))?;
+    img.apply_orientation(orientation);
+    let rgb8 = img.into_rgb8();
+    Ok(from_rgb8(&rgb8, working_size))
+}
+
+/// Refuses images over `max_pixels` or with a side under [`MIN_SIDE`].
+fn check_size(view: View, w: u32, h: u32, max_pixels: u64) -> Result<(), EncodeError> {
+    if u64::from(w) * u64::from(h) > max_pixels {
         return Err(EncodeError::TooBig {
             view,
             width: w,
@@ -101,24 +112,33 @@ pub fn decode(
             min_side: MIN_SIDE,
         });
     }
-    let orientation = decoder
-        .orientation()
-        .unwrap_or(image::metadata::Orientation::NoTransforms);
-    let mut img = image::DynamicImage::from_decoder(decoder).map_err(|e| classify(e, view))?;
-    img.apply_orientation(orientation);
-    let rgb8 = img.into_rgb8();
-    Ok(from_rgb8(&rgb8, working_size))
+    Ok(())
+}
+
+/// The integer reduction that brings the longer side to ≤ `working_size`.
+fn reduction(w: u32, h: u32, working_size: u32) -> u32 {
+    w.max(h).max(1).div_ceil(working_size.max(16)).max(1)
 }
 
 /// Builds the working planes from an already decoded RGB image (also used by tests).
 pub fn from_rgb8(rgb8: &image::RgbImage, working_size: u32) -> WorkImage {
     let (w, h) = rgb8.dimensions();
-    let longer = w.max(h).max(1);
-    let factor = longer.div_ceil(working_size.max(16)).max(1);
-    let ww = (w / factor).max(1) as usize;
-    let wh = (h / factor).max(1) as usize;
+    from_rgb8_prescaled(rgb8, 1, reduction(w, h, working_size), (w, h))
+}
+
+/// Working planes from an image that is already `pre`× smaller than the input
+/// (`input` = the input's oriented size), box-reduced by a further `boxf`.
+fn from_rgb8_prescaled(
+    rgb8: &image::RgbImage,
+    pre: u32,
+    boxf: u32,
+    input: (u32, u32),
+) -> WorkImage {
+    let (w, h) = rgb8.dimensions();
+    let f = boxf.max(1) as usize;
+    let ww = (w as usize / f).max(1);
+    let wh = (h as usize / f).max(1);
     let mut rgb = Rgb::new(ww, wh);
-    let f = factor as usize;
     let norm = 1.0 / (f * f) as f32;
     let raw = rgb8.as_raw();
     let stride = w as usize * 3;
@@ -128,7 +148,8 @@ pub fn from_rgb8(rgb8: &image::RgbImage, working_size: u32) -> WorkImage {
     for y in 0..wh {
         acc.iter_mut().for_each(|a| *a = 0);
         for dy in 0..f {
-            let row = &raw[(y * f + dy) * stride..(y * f + dy) * stride + ww * f * 3];
+            let start = ((y * f + dy).min(h as usize - 1)) * stride;
+            let row = &raw[start..start + (ww * f * 3).min(stride)];
             for (a, &v) in acc.iter_mut().zip(row) {
                 *a += u32::from(v);
             }
@@ -148,9 +169,9 @@ pub fn from_rgb8(rgb8: &image::RgbImage, working_size: u32) -> WorkImage {
     }
     let gray = rgb.luminance();
     WorkImage {
-        input_width: w,
-        input_height: h,
-        factor,
+        input_width: input.0,
+        input_height: input.1,
+        factor: pre.max(1) * f as u32,
         rgb,
         gray,
     }

@@ -65,31 +65,43 @@ impl Plane {
     }
 
     /// Separable box blur with radius `r` (window 2r+1), edges clamped.
+    ///
+    /// Both passes walk the image row by row (the vertical pass keeps one running
+    /// sum per column), so memory is read in order.
     pub fn box_blur(&self, r: usize) -> Plane {
-        if r == 0 {
+        if r == 0 || self.data.is_empty() {
             return self.clone();
         }
-        let mut tmp = Plane::new(self.w, self.h);
+        let (w, h) = (self.w, self.h);
         let n = (2 * r + 1) as f32;
-        for y in 0..self.h {
-            let row = &self.data[y * self.w..(y + 1) * self.w];
-            let mut acc: f32 = (0..=2 * r)
-                .map(|i| row[(i as isize - r as isize).clamp(0, self.w as isize - 1) as usize])
-                .sum();
-            for x in 0..self.w {
-                tmp.data[y * self.w + x] = acc / n;
-                let add = (x + r + 1).min(self.w - 1);
-                let sub = (x as isize - r as isize).max(0) as usize;
-                acc += row[add] - row[sub];
+        let mut tmp = Plane::new(w, h);
+        for (row, dst) in self.data.chunks_exact(w).zip(tmp.data.chunks_exact_mut(w)) {
+            let clamp = |i: isize| row[i.clamp(0, w as isize - 1) as usize];
+            let mut acc: f32 = (-(r as isize)..=r as isize).map(clamp).sum();
+            for (x, d) in dst.iter_mut().enumerate() {
+                *d = acc / n;
+                acc += clamp(x as isize + r as isize + 1) - clamp(x as isize - r as isize);
             }
         }
-        let mut out = Plane::new(self.w, self.h);
-        for x in 0..self.w {
-            let col = |y: isize| tmp.data[y.clamp(0, self.h as isize - 1) as usize * self.w + x];
-            let mut acc: f32 = (0..=2 * r as isize).map(|i| col(i - r as isize)).sum();
-            for y in 0..self.h {
-                out.data[y * self.w + x] = acc / n;
-                acc += col(y as isize + r as isize + 1) - col(y as isize - r as isize);
+        let mut out = Plane::new(w, h);
+        let row_at = |y: isize| {
+            let y = y.clamp(0, h as isize - 1) as usize;
+            &tmp.data[y * w..(y + 1) * w]
+        };
+        let mut acc = vec![0.0f32; w];
+        for k in -(r as isize)..=r as isize {
+            for (a, v) in acc.iter_mut().zip(row_at(k)) {
+                *a += v;
+            }
+        }
+        for (y, dst) in out.data.chunks_exact_mut(w).enumerate() {
+            for (d, a) in dst.iter_mut().zip(&acc) {
+                *d = a / n;
+            }
+            let add = row_at(y as isize + r as isize + 1);
+            let sub = row_at(y as isize - r as isize);
+            for ((a, p), m) in acc.iter_mut().zip(add).zip(sub) {
+                *a += p - m;
             }
         }
         out
@@ -258,23 +270,49 @@ pub fn sobel(p: &Plane) -> (Plane, Plane, Plane) {
     let mut gy = Plane::new(w, h);
     let mut mag = Plane::new(w, h);
     const C: f32 = 2.0;
-    for y in 0..h as isize {
-        for x in 0..w as isize {
-            // Neighbour labels as in thesis fig. 4.6: a0 top-left, clockwise.
-            let a0 = p.at(x - 1, y - 1);
-            let a1 = p.at(x, y - 1);
-            let a2 = p.at(x + 1, y - 1);
-            let a3 = p.at(x + 1, y);
-            let a4 = p.at(x + 1, y + 1);
-            let a5 = p.at(x, y + 1);
-            let a6 = p.at(x - 1, y + 1);
-            let a7 = p.at(x - 1, y);
-            let sx = (a2 + C * a3 + a4) - (a0 + C * a7 + a6);
-            let sy = (a6 + C * a5 + a4) - (a0 + C * a1 + a2);
-            let i = y as usize * w + x as usize;
-            gx.data[i] = sx;
-            gy.data[i] = sy;
-            mag.data[i] = (sx * sx + sy * sy).sqrt();
+    let mut put = |x: usize, y: usize, sx: f32, sy: f32| {
+        let i = y * w + x;
+        gx.data[i] = sx;
+        gy.data[i] = sy;
+        mag.data[i] = (sx * sx + sy * sy).sqrt();
+    };
+    // Neighbour labels as in thesis fig. 4.6: a0 top-left, clockwise.
+    let kernel = |a: [f32; 8]| {
+        let sx = (a[2] + C * a[3] + a[4]) - (a[0] + C * a[7] + a[6]);
+        let sy = (a[6] + C * a[5] + a[4]) - (a[0] + C * a[1] + a[2]);
+        (sx, sy)
+    };
+    for y in 0..h {
+        let interior_row = y > 0 && y + 1 < h;
+        for x in 0..w {
+            let a = if interior_row && x > 0 && x + 1 < w {
+                let (up, mid, down) = ((y - 1) * w + x, y * w + x, (y + 1) * w + x);
+                let d = &p.data;
+                [
+                    d[up - 1],
+                    d[up],
+                    d[up + 1],
+                    d[mid + 1],
+                    d[down + 1],
+                    d[down],
+                    d[down - 1],
+                    d[mid - 1],
+                ]
+            } else {
+                let (x, y) = (x as isize, y as isize);
+                [
+                    p.at(x - 1, y - 1),
+                    p.at(x, y - 1),
+                    p.at(x + 1, y - 1),
+                    p.at(x + 1, y),
+                    p.at(x + 1, y + 1),
+                    p.at(x, y + 1),
+                    p.at(x - 1, y + 1),
+                    p.at(x - 1, y),
+                ]
+            };
+            let (sx, sy) = kernel(a);
+            put(x, y, sx, sy);
         }
     }
     (gx, gy, mag)

@@ -296,8 +296,27 @@ pub fn background(rgb: &Rgb, right_side_rows: f32) -> Background {
     }
     let mut distance = Plane::new(w, h);
     for y in 0..h {
+        // Along a row the quadratic surface is a + b·u + c·u² in u = x / w.
+        let v = y as f64 / h as f64;
+        let row_poly = |k: &[f64; 6]| {
+            [
+                (k[0] + k[2] * v + k[4] * v * v) as f32,
+                (k[1] + k[5] * v) as f32,
+                k[3] as f32,
+            ]
+        };
+        let polys = [row_poly(&coef[0]), row_poly(&coef[1]), row_poly(&coef[2])];
+        let du = 1.0 / w as f32;
+        let base = y * w;
         for x in 0..w {
-            distance.data[y * w + x] = model_distance(rgb, &coef, x, y, w, h);
+            let u = x as f32 * du;
+            let i = base + x;
+            let mut d2 = 0.0f32;
+            for (plane, p) in [&rgb.r, &rgb.g, &rgb.b].iter().zip(&polys) {
+                let d = plane.data[i] - (p[0] + u * (p[1] + u * p[2]));
+                d2 += d * d;
+            }
+            distance.data[i] = d2.sqrt();
         }
     }
     let mut border: Vec<f32> = samples
