@@ -16,6 +16,7 @@ use mimic_proto::FeatureId;
 
 use super::eye_template;
 use super::frontal_lower;
+use super::frontal_mouth;
 use super::raster::{sobel, Plane, Rgb};
 use super::segment::Mask;
 
@@ -297,7 +298,7 @@ pub fn locate(
     eyes(&ctx, &fr, pl, pr, (rl + rr) / 2.0, refine, &mut out);
     brows(&ctx, &fr, pl, pr, &mut out);
     let nose_v = nose(&ctx, &fr, &mut out);
-    let lip_v = frontal_lower::mouth(&ctx, &fr, nose_v, &mut out);
+    let lip_v = frontal_mouth::mouth(&ctx, &fr, nose_v, &mut out);
     frontal_lower::chin_and_jaw(&ctx, &fr, lip_v, &face, &mut out);
     frontal_lower::upper_head(&ctx, &fr, &mut out);
     for (p, _) in out.values_mut() {

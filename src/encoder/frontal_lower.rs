@@ -1,90 +1,9 @@
-//! Lower and outer parts of the frontal pipeline ([`super::frontal`]): the lip
-//! line, mouth corners and lip borders; chin, jaw and cheeks; hairline, head top
-//! and ears. Each step measures in the face frame set by the pupils.
+//! Lower and outer parts of the frontal pipeline ([`super::frontal`]): chin,
+//! jaw and cheeks; hairline, head top and ears (the mouth is in
+//! [`super::frontal_mouth`]). Each step measures in the face frame set by the pupils.
 
 use super::frontal::{f, scan, Ctx, Found, Frame};
 use super::segment::Mask;
-
-/// Returns the frame v of the lip line.
-pub(super) fn mouth(c: &Ctx, fr: &Frame, v15: f32, out: &mut Found) -> f32 {
-    let px = fr.px();
-    let (vm, s) = scan(v15 + 0.12, v15 + 0.7, px, |v| {
-        -fr.row_mean(&c.blur, v, -0.15, 0.15)
-    });
-    let line_dark = -s;
-    let around = 0.5
-        * (fr.row_mean(&c.blur, vm - 0.12, -0.15, 0.15)
-            + fr.row_mean(&c.blur, vm + 0.15, -0.15, 0.15));
-    let conf = ((around - line_dark) / 20.0).clamp(0.2, 0.85);
-    out.insert(f(2, 2), (fr.img(0.0, vm), conf));
-    out.insert(f(2, 3), (fr.img(0.0, vm + 0.01), conf));
-    // Corners: follow the dark valley outward while it stays darker than the lips.
-    let mut corners = [0.0f32; 2];
-    for (k, side) in [1.0f32, -1.0].into_iter().enumerate() {
-        let mut u = 0.05;
-        let mut v = vm;
-        let mut last = (0.25, vm);
-        let mut misses = 0;
-        while u < 0.75 {
-            u += px;
-            let cands = [v - px, v, v + px];
-            v = cands
-                .into_iter()
-                .min_by(|a, b| {
-                    let qa = fr.img(side * u, *a);
-                    let qb = fr.img(side * u, *b);
-                    c.blur
-                        .sample(qa[0], qa[1])
-                        .total_cmp(&c.blur.sample(qb[0], qb[1]))
-                })
-                .unwrap_or(v);
-            let q = fr.img(side * u, v);
-            let centre = c.blur.sample(q[0], q[1]);
-            let qa = fr.img(side * u, v - 0.06);
-            let qb = fr.img(side * u, v + 0.06);
-            let ring = 0.5 * (c.blur.sample(qa[0], qa[1]) + c.blur.sample(qb[0], qb[1]));
-            if ring - centre > 5.0 {
-                last = (u, v);
-                misses = 0;
-            } else {
-                misses += 1;
-                if misses as f32 * px > 0.04 {
-                    break;
-                }
-            }
-        }
-        corners[k] = last.0;
-        let id = if side > 0.0 { f(8, 3) } else { f(8, 4) };
-        out.insert(id, (fr.img(side * last.0, last.1), conf * 0.85));
-    }
-    let mw = corners[0] + corners[1];
-    // Lip borders: where the lip colour (Cr) and darkness give way to skin.
-    let lip_edge = |u: f32, v0: f32, v1: f32, upward: bool| -> (f32, f32) {
-        scan(v0, v1, px, |v| {
-            let d = 0.03;
-            let (a, b) = if upward {
-                (v - d, v + d)
-            } else {
-                (v + d, v - d)
-            };
-            // a is on the skin side, b on the lip side.
-            let qa = fr.img(u, a);
-            let qb = fr.img(u, b);
-            (c.cr.sample(qb[0], qb[1]) - c.cr.sample(qa[0], qa[1]))
-                + 0.3 * (c.blur.sample(qa[0], qa[1]) - c.blur.sample(qb[0], qb[1]))
-        })
-    };
-    let (v81, s81) = lip_edge(0.0, vm - 0.3, vm - 0.04, true);
-    let (v82, s82) = lip_edge(0.0, vm + 0.06, vm + 0.4, false);
-    out.insert(f(8, 1), (fr.img(0.0, v81), (s81 / 12.0).clamp(0.2, 0.8)));
-    out.insert(f(8, 2), (fr.img(0.0, v82), (s82 / 12.0).clamp(0.2, 0.8)));
-    let ub = 0.14 * mw;
-    let (v89, s89) = lip_edge(-ub, vm - 0.3, vm - 0.04, true);
-    let (v810, s810) = lip_edge(ub, vm - 0.3, vm - 0.04, true);
-    out.insert(f(8, 9), (fr.img(-ub, v89), (s89 / 12.0).clamp(0.2, 0.7)));
-    out.insert(f(8, 10), (fr.img(ub, v810), (s810 / 12.0).clamp(0.2, 0.7)));
-    vm
-}
 
 pub(super) fn chin_and_jaw(c: &Ctx, fr: &Frame, vm: f32, face: &Mask, out: &mut Found) {
     let px = fr.px();

@@ -19,6 +19,7 @@ pub mod eye_template;
 pub mod fdp;
 pub mod frontal;
 mod frontal_lower;
+mod frontal_mouth;
 pub mod intake;
 pub mod params;
 pub mod profile;

@@ -1,0 +1,167 @@
+//! Mouth of the frontal pipeline ([`super::frontal`]): the lip line (2.2, 2.3),
+//! mouth corners (8.3, 8.4), lip borders (8.1, 8.2) and Cupid's-bow peaks
+//! (8.9, 8.10), measured by integral projections along the face frame.
+//!
+//! The lip line is the row of the mouth band that is a narrow dark valley (a
+//! short-range contrast, not the darkest row: the shadow under the lower lip is
+//! often darker, especially on dark skin), weighted by the anthropometric
+//! position of the stomion below the subnasale (sn–sto ≈ 20–22 mm, Farkas 1994,
+//! ≈ 0.35 of the ≈ 62 mm pupil distance). The lower lip border is the upper
+//! edge of the shadow band under the lower lip, the upper border the strongest
+//! skin-to-lip change of colour (Cr) and brightness. Does not look at the chin.
+
+use super::frontal::{f, scan, Ctx, Found, Frame};
+
+/// Stomion below the subnasale in pupil distances (anthropometric norm) and
+/// the spread allowed around it (a weak prior, wider than the population's).
+const STO_BELOW_SN: f32 = 0.35;
+const STO_SPREAD: f32 = 0.12;
+
+/// Returns the frame v of the lip line.
+pub(super) fn mouth(c: &Ctx, fr: &Frame, v15: f32, out: &mut Found) -> f32 {
+    let px = fr.px();
+    let row = |v: f32| fr.row_mean(&c.blur, v, -0.15, 0.15);
+    // Row profile of the mouth band, sampled once.
+    let (va, vb) = (v15 + 0.05, v15 + 0.85);
+    let n = ((vb - va) / px).ceil().max(2.0) as usize;
+    let prof: Vec<(f32, f32)> = (0..=n)
+        .map(|k| {
+            let v = va + (vb - va) * k as f32 / n as f32;
+            (v, row(v))
+        })
+        .collect();
+    let max_in = |lo: f32, hi: f32| {
+        prof.iter()
+            .filter(|p| p.0 >= lo && p.0 <= hi)
+            .map(|p| p.1)
+            .fold(f32::MIN, f32::max)
+    };
+    let reach = 0.06;
+    let mut best = (v15 + STO_BELOW_SN, f32::MIN, 0.0f32);
+    for &(v, r) in &prof {
+        if v < v15 + 0.12 || v > v15 + 0.7 {
+            continue;
+        }
+        let contrast = 0.5 * (max_in(v - reach, v) + max_in(v, v + reach)) - r;
+        let z = (v - v15 - STO_BELOW_SN) / STO_SPREAD;
+        let score = contrast * (-0.5 * z * z).exp();
+        if score > best.1 {
+            best = (v, score, contrast);
+        }
+    }
+    let (vm, _, contrast) = best;
+    let conf = (contrast / 25.0).clamp(0.2, 0.85);
+    out.insert(f(2, 2), (fr.img(0.0, vm), conf));
+    out.insert(f(2, 3), (fr.img(0.0, vm + 0.01), conf));
+    let corners = mouth_corners(c, fr, vm, conf, out);
+    let mw = corners[0] + corners[1];
+    lip_borders(c, fr, vm, mw, &prof, out);
+    vm
+}
+
+/// Follows the dark valley of the lip line outward while it stays darker than
+/// the lips above and below; returns the corners' |u| (image-right, -left).
+fn mouth_corners(c: &Ctx, fr: &Frame, vm: f32, conf: f32, out: &mut Found) -> [f32; 2] {
+    let px = fr.px();
+    let mut corners = [0.0f32; 2];
+    for (k, side) in [1.0f32, -1.0].into_iter().enumerate() {
+        let mut u = 0.05;
+        let mut v = vm;
+        let mut last = (0.25, vm);
+        let mut found = false;
+        let mut misses = 0;
+        while u < 0.75 {
+            u += px;
+            let cands = [v - px, v, v + px];
+            v = cands
+                .into_iter()
+                .min_by(|a, b| {
+                    let qa = fr.img(side * u, *a);
+                    let qb = fr.img(side * u, *b);
+                    c.blur
+                        .sample(qa[0], qa[1])
+                        .total_cmp(&c.blur.sample(qb[0], qb[1]))
+                })
+                .unwrap_or(v);
+            let q = fr.img(side * u, v);
+            let centre = c.blur.sample(q[0], q[1]);
+            let qa = fr.img(side * u, v - 0.06);
+            let qb = fr.img(side * u, v + 0.06);
+            let ring = 0.5 * (c.blur.sample(qa[0], qa[1]) + c.blur.sample(qb[0], qb[1]));
+            if ring - centre > 5.0 {
+                last = (u, v);
+                found = true;
+                misses = 0;
+            } else {
+                misses += 1;
+                if misses as f32 * px > 0.04 {
+                    break;
+                }
+            }
+        }
+        corners[k] = last.0;
+        let id = if side > 0.0 { f(8, 3) } else { f(8, 4) };
+        let q = if found && last.0 > 0.2 { 0.85 } else { 0.3 };
+        out.insert(id, (fr.img(side * last.0, last.1), conf * q));
+    }
+    corners
+}
+
+/// 8.1, 8.2 on the midline and the Cupid's-bow peaks 8.9, 8.10.
+fn lip_borders(c: &Ctx, fr: &Frame, vm: f32, mw: f32, prof: &[(f32, f32)], out: &mut Found) {
+    let px = fr.px();
+    // Skin-to-lip change going toward the lip line: redder (Cr) and darker.
+    let lip_edge = |u: f32, v0: f32, v1: f32, upward: bool| -> (f32, f32) {
+        scan(v0, v1, px, |v| {
+            let d = 0.03;
+            let (a, b) = if upward {
+                (v - d, v + d)
+            } else {
+                (v + d, v - d)
+            };
+            // a is on the skin side, b on the lip side.
+            let qa = fr.img(u, a);
+            let qb = fr.img(u, b);
+            (c.cr.sample(qb[0], qb[1]) - c.cr.sample(qa[0], qa[1]))
+                + 0.3 * (c.blur.sample(qa[0], qa[1]) - c.blur.sample(qb[0], qb[1]))
+        })
+    };
+    let (v81, s81) = lip_edge(0.0, vm - 0.3, vm - 0.04, true);
+    out.insert(f(8, 1), (fr.img(0.0, v81), (s81 / 12.0).clamp(0.2, 0.8)));
+    // Lower border: the shadow band under the lower lip is the darkest part
+    // of the projection below the lower lip; the border is its upper edge
+    // (a quarter of the way from the band's bottom value up to the lip's).
+    let below: Vec<&(f32, f32)> = prof
+        .iter()
+        .filter(|p| p.0 > vm + 0.08 && p.0 < vm + 0.4)
+        .collect();
+    let shadow = below
+        .iter()
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|p| (p.0, p.1));
+    let lip_top = prof
+        .iter()
+        .filter(|p| p.0 > vm + 0.03 && shadow.is_some_and(|s| p.0 < s.0))
+        .map(|p| p.1)
+        .fold(f32::MIN, f32::max);
+    let (v82, c82) = match shadow {
+        Some((vs, dark)) if lip_top - dark > 8.0 => {
+            let level = dark + 0.25 * (lip_top - dark);
+            let mut v = vs;
+            while v > vm + 0.06 && fr.row_mean(&c.blur, v - px, -0.15, 0.15) < level {
+                v -= px;
+            }
+            (v, ((lip_top - dark) / 40.0).clamp(0.25, 0.8))
+        }
+        _ => {
+            let (v, s) = lip_edge(0.0, vm + 0.06, vm + 0.4, false);
+            (v, (s / 12.0).clamp(0.2, 0.5))
+        }
+    };
+    out.insert(f(8, 2), (fr.img(0.0, v82), c82));
+    let ub = 0.14 * mw;
+    let (v89, s89) = lip_edge(-ub, vm - 0.3, vm - 0.04, true);
+    let (v810, s810) = lip_edge(ub, vm - 0.3, vm - 0.04, true);
+    out.insert(f(8, 9), (fr.img(-ub, v89), (s89 / 12.0).clamp(0.2, 0.7)));
+    out.insert(f(8, 10), (fr.img(ub, v810), (s810 / 12.0).clamp(0.2, 0.7)));
+}
