@@ -5,14 +5,26 @@
 use super::frontal::{f, scan, Ctx, Found, Frame};
 use super::segment::Mask;
 
+/// Lower lip border (8.2) to chin bottom (2.1) in pupil distances, and the
+/// spread allowed around it (a weak prior).
+const LI_GN: f32 = 0.6;
+const LI_GN_SPREAD: f32 = 0.15;
+
 pub(super) fn chin_and_jaw(c: &Ctx, fr: &Frame, vm: f32, face: &Mask, out: &mut Found) {
     let px = fr.px();
     let v82 = out.get(&f(8, 2)).map(|p| fr.uv(p.0)[1]).unwrap_or(vm + 0.2);
-    // Chin bottom: bright chin above, shadowed neck below.
-    let (v21, s) = scan(v82 + 0.25, v82 + 0.95, px, |v| {
+    // Chin bottom: bright chin above, shadowed neck below, weighted by the
+    // anthropometric lower-lip-to-gnathion height (li–gn ≈ 34–40 mm, Farkas
+    // 1994, ≈ 0.6 pupil distances) so the chin boss highlight or a beard edge
+    // higher up does not win.
+    let step = |v: f32| {
         fr.row_mean(&c.blur, v - 0.04, -0.12, 0.12) - fr.row_mean(&c.blur, v + 0.04, -0.12, 0.12)
+    };
+    let (v21, _) = scan(v82 + 0.25, v82 + 0.95, px, |v| {
+        let z = (v - v82 - LI_GN) / LI_GN_SPREAD;
+        step(v) * (-0.5 * z * z).exp()
     });
-    let conf = (s / 25.0).clamp(0.2, 0.8);
+    let conf = (step(v21) / 25.0).clamp(0.2, 0.8);
     out.insert(f(2, 1), (fr.img(0.0, v21), conf));
     out.insert(
         f(2, 10),
