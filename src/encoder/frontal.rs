@@ -15,6 +15,7 @@ use std::collections::BTreeMap;
 use mimic_proto::FeatureId;
 
 use super::eye_template;
+use super::frontal_brows;
 use super::frontal_lower;
 use super::frontal_mouth;
 use super::raster::{sobel, Plane, Rgb};
@@ -296,7 +297,7 @@ pub fn locate(
     out.insert(f(3, 6), (pl, eye_conf));
     out.insert(f(3, 5), (pr, eye_conf));
     eyes(&ctx, &fr, pl, pr, (rl + rr) / 2.0, refine, &mut out);
-    brows(&ctx, &fr, pl, pr, &mut out);
+    frontal_brows::brows(&ctx, &fr, pl, pr, &mut out);
     let nose_v = nose(&ctx, &fr, &mut out);
     let lip_v = frontal_mouth::mouth(&ctx, &fr, nose_v, &mut out);
     frontal_lower::chin_and_jaw(&ctx, &fr, lip_v, &face, &mut out);
@@ -352,101 +353,6 @@ fn eyes(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], r: f32, refine: bool, o
             out.insert(f(3, 2), (fit.upper_lid, q));
             out.insert(f(3, 4), (fit.lower_lid, q));
         }
-    }
-}
-
-fn brows(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], out: &mut Found) {
-    let px = fr.px();
-    for (pupil, subject_left) in [(pl, false), (pr, true)] {
-        let pu = fr.uv(pupil);
-        // Outward direction in u: toward the image edge on this side.
-        let out_dir = if subject_left { 1.0 } else { -1.0 };
-        let mut cols: Vec<(f32, f32, f32)> = Vec::new(); // (u, v_dark, contrast)
-        let mut k = -0.42f32;
-        while k <= 0.5 {
-            let u = pu[0] + out_dir * k;
-            let (v, s) = scan(pu[1] - 0.65, pu[1] - 0.12, px, |v| {
-                let q = fr.img(u, v);
-                -c.blur.sample(q[0], q[1])
-            });
-            let dark = -s;
-            let above = {
-                let q = fr.img(u, v - 0.18);
-                c.blur.sample(q[0], q[1])
-            };
-            let below = {
-                let q = fr.img(u, (v + 0.12).min(pu[1] - 0.1));
-                c.blur.sample(q[0], q[1])
-            };
-            cols.push((u, v, above.min(below) - dark));
-            k += 2.0 * px;
-        }
-        let maxc = cols.iter().map(|c| c.2).fold(0.0, f32::max);
-        let thr = 0.4 * maxc;
-        // Run of brow columns containing the one nearest the pupil column.
-        let centre = cols
-            .iter()
-            .enumerate()
-            .min_by(|a, b| (a.1 .0 - pu[0]).abs().total_cmp(&(b.1 .0 - pu[0]).abs()))
-            .map(|(i, _)| i)
-            .unwrap_or(0);
-        let mut i0 = centre;
-        while i0 > 0 && cols[i0 - 1].2 > thr {
-            i0 -= 1;
-        }
-        let mut i1 = centre;
-        while i1 + 1 < cols.len() && cols[i1 + 1].2 > thr {
-            i1 += 1;
-        }
-        let conf = (maxc / 40.0).clamp(0.15, 0.7);
-        let inner = cols[i0];
-        // The brow tail fades; keep its end 0.3–0.5 pupil distances outside the
-        // pupil (anthropometric range), on the brow line found there.
-        let outer = {
-            let want = (cols[i1].0 - pu[0]) * out_dir;
-            let k = want.clamp(0.3, 0.5);
-            cols.iter()
-                .min_by(|a, b| {
-                    ((a.0 - pu[0]) * out_dir - k)
-                        .abs()
-                        .total_cmp(&((b.0 - pu[0]) * out_dir - k).abs())
-                })
-                .copied()
-                .unwrap_or(cols[i1])
-        };
-        // Median v over the run to steady the line.
-        let mut top_v = f32::MAX;
-        let mut top_u = pu[0];
-        let lo = i0 + (i1 - i0) / 4;
-        let hi = i0 + 3 * (i1 - i0) / 4;
-        for col in &cols[lo..=hi.max(lo)] {
-            // Upper edge: go up from the darkest row until halfway to the skin above.
-            let q = fr.img(col.0, col.1);
-            let dark = c.blur.sample(q[0], q[1]);
-            let q2 = fr.img(col.0, col.1 - 0.2);
-            let skin = c.blur.sample(q2[0], q2[1]);
-            let half = 0.5 * (dark + skin);
-            let mut v = col.1;
-            while v > col.1 - 0.2 {
-                let q = fr.img(col.0, v);
-                if c.blur.sample(q[0], q[1]) > half {
-                    break;
-                }
-                v -= px;
-            }
-            if v < top_v {
-                top_v = v;
-                top_u = col.0;
-            }
-        }
-        let (inner_id, top_id, outer_id) = if subject_left {
-            (f(4, 1), f(4, 3), f(4, 5))
-        } else {
-            (f(4, 2), f(4, 4), f(4, 6))
-        };
-        out.insert(inner_id, (fr.img(inner.0, inner.1), conf));
-        out.insert(outer_id, (fr.img(outer.0, outer.1), conf * 0.8));
-        out.insert(top_id, (fr.img(top_u, top_v), conf));
     }
 }
 

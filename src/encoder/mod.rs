@@ -18,6 +18,7 @@ pub mod debug;
 pub mod eye_template;
 pub mod fdp;
 pub mod frontal;
+mod frontal_brows;
 mod frontal_lower;
 mod frontal_mouth;
 pub mod intake;

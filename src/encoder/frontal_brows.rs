@@ -1,0 +1,165 @@
+//! Eyebrows of the frontal pipeline ([`super::frontal`]): 4.1–4.6.
+//!
+//! A brow is a dark ridge above the eye: darker than the skin a little above
+//! and below it. The ridge is seeded at its strongest point near the pupil
+//! column and then followed column by column (its height may change by at most
+//! a pixel per column, so it cannot jump to hair or to the eye), inward and
+//! outward, until its contrast fades below a fraction of the seed's for a
+//! sustained stretch. The ends of the track are the inner and outer brow ends;
+//! the top (4.3/4.4) is the highest point of the upper brow edge over the
+//! middle of the track. Where the outer tail fades too early (thin or light
+//! brows) its end is placed by proportion with a lower confidence.
+
+use super::frontal::{f, Ctx, Found, Frame};
+
+/// Ridge contrast at frame (u, v): the darker of skin above and below, minus the
+/// ridge; `floor` keeps the lower sample above the eye.
+fn ridge(c: &Ctx, fr: &Frame, u: f32, v: f32, floor: f32) -> f32 {
+    let s = |u: f32, v: f32| {
+        let q = fr.img(u, v);
+        c.blur.sample(q[0], q[1])
+    };
+    s(u, v - 0.14).min(s(u, (v + 0.1).min(floor))) - s(u, v)
+}
+
+/// One track step: the best of v−px, v, v+px in column u.
+fn step(c: &Ctx, fr: &Frame, u: f32, v: f32, floor: f32) -> (f32, f32) {
+    let px = fr.px();
+    [v - px, v, v + px]
+        .into_iter()
+        .map(|vv| (vv, ridge(c, fr, u, vv, floor)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap_or((v, 0.0))
+}
+
+/// Follows the ridge from (u0, v0) in direction `dir` (±1 in u) for at most
+/// `len`; returns the visited (u, v, contrast) and the index of the last
+/// column still clearly on the brow.
+fn follow(
+    c: &Ctx,
+    fr: &Frame,
+    start: (f32, f32),
+    dir: f32,
+    len: f32,
+    keep: f32,
+    floor: f32,
+) -> (Vec<(f32, f32, f32)>, usize) {
+    let px = fr.px();
+    let (mut u, mut v) = start;
+    let mut track = Vec::new();
+    let mut last = 0;
+    let mut gap = 0.0;
+    while (u - start.0).abs() < len {
+        u += dir * px;
+        let (nv, s) = step(c, fr, u, v, floor);
+        // A brow rises or falls by well under 0.15 pupil distances along its length.
+        v = nv.clamp(start.1 - 0.15, start.1 + 0.15);
+        track.push((u, v, s));
+        if s >= keep {
+            last = track.len() - 1;
+            gap = 0.0;
+        } else {
+            gap += px;
+            if gap > 0.05 {
+                break;
+            }
+        }
+    }
+    (track, last)
+}
+
+pub(super) fn brows(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], out: &mut Found) {
+    let px = fr.px();
+    for (pupil, subject_left) in [(pl, false), (pr, true)] {
+        let pu = fr.uv(pupil);
+        // Outward direction in u: toward the image edge on this side.
+        let out_dir = if subject_left { 1.0 } else { -1.0 };
+        let floor = pu[1] - 0.1;
+        // Seed: strongest ridge over the columns near the pupil.
+        let mut seed = (pu[0], pu[1] - 0.35, f32::MIN);
+        let mut k = -0.1;
+        while k <= 0.15 {
+            let u = pu[0] + out_dir * k;
+            let mut v = pu[1] - 0.65;
+            while v <= pu[1] - 0.15 {
+                let s = ridge(c, fr, u, v, floor);
+                if s > seed.2 {
+                    seed = (u, v, s);
+                }
+                v += px;
+            }
+            k += 2.0 * px;
+        }
+        let keep = 0.35 * seed.2.max(1.0);
+        // Inward stops short of the midline; outward up to 0.75 pupil distances.
+        let inward_len = (seed.0.abs() - 0.04).max(0.05);
+        let (inner_track, i_in) =
+            follow(c, fr, (seed.0, seed.1), -out_dir, inward_len, keep, floor);
+        let outward_len = 0.75 - (seed.0 - pu[0]) * out_dir;
+        let (outer_track, i_out) =
+            follow(c, fr, (seed.0, seed.1), out_dir, outward_len, keep, floor);
+        let conf = (seed.2 / 40.0).clamp(0.15, 0.75);
+        let inner = inner_track
+            .get(i_in)
+            .map(|p| (p.0, p.1))
+            .unwrap_or((seed.0, seed.1));
+        let outer_end = outer_track
+            .get(i_out)
+            .map(|p| (p.0, p.1))
+            .unwrap_or((seed.0, seed.1));
+        // Tail beyond the pupil (anthropometrically ≈ 0.3–0.5 pupil distances):
+        // a track that fades earlier is extended along its own line.
+        let reach = (outer_end.0 - pu[0]) * out_dir;
+        let (outer, outer_conf) = if reach >= 0.25 {
+            (outer_end, conf * 0.9)
+        } else {
+            let u = pu[0] + out_dir * 0.4;
+            ((u, outer_end.1 + 0.3 * (u - outer_end.0).abs() * 0.3), 0.2)
+        };
+        // Top: the highest point of the upper brow edge (halfway from the ridge
+        // to the skin above) over the middle half of the track.
+        let mut cols: Vec<(f32, f32)> = inner_track
+            [..=i_in.min(inner_track.len().saturating_sub(1))]
+            .iter()
+            .rev()
+            .chain(std::iter::once(&(seed.0, seed.1, seed.2)))
+            .chain(outer_track[..=i_out.min(outer_track.len().saturating_sub(1))].iter())
+            .map(|p| (p.0, p.1))
+            .collect();
+        if cols.is_empty() {
+            cols.push((seed.0, seed.1));
+        }
+        let (lo, hi) = (cols.len() / 4, (3 * cols.len() / 4).max(cols.len() / 4));
+        let mut top = (seed.0, seed.1);
+        for &(u, v0) in &cols[lo..=hi.min(cols.len() - 1)] {
+            let dark = {
+                let q = fr.img(u, v0);
+                c.blur.sample(q[0], q[1])
+            };
+            let skin = {
+                let q = fr.img(u, v0 - 0.2);
+                c.blur.sample(q[0], q[1])
+            };
+            let half = 0.5 * (dark + skin);
+            let mut v = v0;
+            while v > v0 - 0.2 {
+                let q = fr.img(u, v);
+                if c.blur.sample(q[0], q[1]) > half {
+                    break;
+                }
+                v -= px;
+            }
+            if v < top.1 {
+                top = (u, v);
+            }
+        }
+        let (inner_id, top_id, outer_id) = if subject_left {
+            (f(4, 1), f(4, 3), f(4, 5))
+        } else {
+            (f(4, 2), f(4, 4), f(4, 6))
+        };
+        out.insert(inner_id, (fr.img(inner.0, inner.1), conf));
+        out.insert(outer_id, (fr.img(outer.0, outer.1), outer_conf));
+        out.insert(top_id, (fr.img(top.0, top.1), conf));
+    }
+}
