@@ -48,6 +48,9 @@ fn mean_at(p: &Plane, c: [f32; 2], offsets: &[(isize, isize)]) -> f32 {
     s / offsets.len() as f32
 }
 
+/// Weight of the sclera-contrast term in the iris energy.
+const SCLERA_WEIGHT: f32 = 0.3;
+
 /// Refines a pupil estimate: the circle (centre within ±`search` px, radius in
 /// 0.75–1.2 × `r_guess`) whose inside is darkest relative to the ring around it.
 pub fn fit_iris(gray: &Plane, guess: [f32; 2], r_guess: f32, search: f32) -> ([f32; 2], f32, f32) {
@@ -57,6 +60,15 @@ pub fn fit_iris(gray: &Plane, guess: [f32; 2], r_guess: f32, search: f32) -> ([f
             (r, annulus(0.0, r), annulus(r * 1.15, r * 1.6))
         })
         .collect();
+    // Sclera: an iris has white of the eye on both sides along the eye line
+    // (lid shadows and brows do not); the duller side counts.
+    let sclera_disk = annulus(0.0, (0.35 * r_guess).max(1.0));
+    let energy = |c: [f32; 2], inner: &[(isize, isize)], ring: &[(isize, isize)], r: f32| {
+        let dark = mean_at(gray, c, inner);
+        let side = |s: f32| mean_at(gray, [c[0] + s * 1.9 * r, c[1]], &sclera_disk);
+        let sclera = side(-1.0).min(side(1.0));
+        dark - mean_at(gray, c, ring) - SCLERA_WEIGHT * (sclera - dark).max(0.0)
+    };
     let mut best = (f32::MAX, guess, 0usize);
     let s = search.max(1.0) as isize;
     let step = ((s as f32) / 6.0).max(1.0) as isize;
@@ -65,8 +77,8 @@ pub fn fit_iris(gray: &Plane, guess: [f32; 2], r_guess: f32, search: f32) -> ([f
         let mut dx = -s;
         while dx <= s {
             let c = [guess[0] + dx as f32, guess[1] + dy as f32];
-            for (k, (_, inner, ring)) in radii.iter().enumerate() {
-                let e = mean_at(gray, c, inner) - mean_at(gray, c, ring);
+            for (k, (r, inner, ring)) in radii.iter().enumerate() {
+                let e = energy(c, inner, ring, *r);
                 if e < best.0 {
                     best = (e, c, k);
                 }
@@ -77,11 +89,11 @@ pub fn fit_iris(gray: &Plane, guess: [f32; 2], r_guess: f32, search: f32) -> ([f
     }
     // Second, finer pass around the coarse optimum.
     let coarse = best;
-    let (_, inner, ring) = &radii[coarse.2];
+    let (r, inner, ring) = &radii[coarse.2];
     for dy in -step..=step {
         for dx in -step..=step {
             let c = [coarse.1[0] + dx as f32, coarse.1[1] + dy as f32];
-            let e = mean_at(gray, c, inner) - mean_at(gray, c, ring);
+            let e = energy(c, inner, ring, *r);
             if e < best.0 {
                 best = (e, c, coarse.2);
             }

@@ -272,8 +272,8 @@ pub fn locate(
     }
     let (pair_score, l, r) = best_pair.ok_or("no pair of eyes found")?;
     let r_iris = 0.09 * (r.0 as f32 - l.0 as f32);
-    let (pl, rl, sl) = eye_template::fit_iris(gray, [l.0 as f32, l.1 as f32], r_iris, 1.5 * r_iris);
-    let (pr, rr, sr) = eye_template::fit_iris(gray, [r.0 as f32, r.1 as f32], r_iris, 1.5 * r_iris);
+    let (pl, rl, sl) = eye_template::fit_iris(gray, [l.0 as f32, l.1 as f32], r_iris, 2.2 * r_iris);
+    let (pr, rr, sr) = eye_template::fit_iris(gray, [r.0 as f32, r.1 as f32], r_iris, 2.2 * r_iris);
     let eye_conf = ((sl.min(sr) / 25.0) * 0.5 + (pair_score / 60.0).min(0.5)).clamp(0.2, 0.95);
     let (dx, dy) = (pr[0] - pl[0], pr[1] - pl[1]);
     let d = (dx * dx + dy * dy).sqrt().max(4.0);
