@@ -16,6 +16,7 @@ use mimic_proto::FeatureId;
 
 use super::eye_template;
 use super::frontal_brows;
+use super::frontal_eyes;
 use super::frontal_lower;
 use super::frontal_mouth;
 use super::raster::{sobel, Plane, Rgb};
@@ -296,7 +297,7 @@ pub fn locate(
     let mut out = Found::new();
     out.insert(f(3, 6), (pl, eye_conf));
     out.insert(f(3, 5), (pr, eye_conf));
-    eyes(&ctx, &fr, pl, pr, (rl + rr) / 2.0, refine, &mut out);
+    frontal_eyes::eyes(&ctx, &fr, pl, pr, (rl + rr) / 2.0, refine, &mut out);
     frontal_brows::brows(&ctx, &fr, pl, pr, &mut out);
     let nose_v = nose(&ctx, &fr, &mut out);
     let lip_v = frontal_mouth::mouth(&ctx, &fr, nose_v, &mut out);
@@ -307,53 +308,6 @@ pub fn locate(
         p[1] = p[1].clamp(0.0, (h - 1) as f32);
     }
     Ok((out, fr))
-}
-
-fn eyes(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], r: f32, refine: bool, out: &mut Found) {
-    let theta = fr.e1[1].atan2(fr.e1[0]);
-    let local = c.gray.box_blur((0.08 * fr.d).max(2.0) as usize);
-    // Valley term: local mean minus the lightly blurred gray.
-    let mut valley = c.gray.clone();
-    for (v, (b, m)) in valley
-        .data
-        .iter_mut()
-        .zip(c.blur.data.iter().zip(&local.data))
-    {
-        *v = (m - b).max(0.0);
-    }
-    for (pupil, subject_left) in [(pl, false), (pr, true)] {
-        let fit = if refine {
-            eye_template::fit_lids(&valley, &c.mag, pupil, r, theta)
-        } else {
-            // Thesis baseline: corners and lids by the eye's proportions.
-            let e1 = fr.e1;
-            let e2 = fr.e2;
-            let b = 2.6 * r;
-            eye_template::EyeFit {
-                pupil,
-                iris_radius: r,
-                corner_left: [pupil[0] - b * e1[0], pupil[1] - b * e1[1]],
-                corner_right: [pupil[0] + b * e1[0], pupil[1] + b * e1[1]],
-                upper_lid: [pupil[0] - 0.8 * r * e2[0], pupil[1] - 0.8 * r * e2[1]],
-                lower_lid: [pupil[0] + 0.8 * r * e2[0], pupil[1] + 0.8 * r * e2[1]],
-                quality: 0.2,
-            }
-        };
-        let q = (0.3 + fit.quality).clamp(0.2, 0.8);
-        // Subject's left eye is on the image's right: its outer corner is the
-        // image-right corner.
-        if subject_left {
-            out.insert(f(3, 7), (fit.corner_right, q));
-            out.insert(f(3, 11), (fit.corner_left, q));
-            out.insert(f(3, 1), (fit.upper_lid, q));
-            out.insert(f(3, 3), (fit.lower_lid, q));
-        } else {
-            out.insert(f(3, 8), (fit.corner_left, q));
-            out.insert(f(3, 12), (fit.corner_right, q));
-            out.insert(f(3, 2), (fit.upper_lid, q));
-            out.insert(f(3, 4), (fit.lower_lid, q));
-        }
-    }
 }
 
 /// Returns the frame v of the nose base (9.15).

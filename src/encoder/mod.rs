@@ -19,6 +19,7 @@ pub mod eye_template;
 pub mod fdp;
 pub mod frontal;
 mod frontal_brows;
+mod frontal_eyes;
 mod frontal_lower;
 mod frontal_mouth;
 pub mod intake;
