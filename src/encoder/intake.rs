@@ -142,6 +142,32 @@ fn from_rgb8_prescaled(
     let norm = 1.0 / (f * f) as f32;
     let raw = rgb8.as_raw();
     let stride = w as usize * 3;
+    if f == 2 {
+        // The common case (inputs up to twice the working size): 2×2 blocks.
+        for y in 0..wh {
+            let top = &raw[2 * y * stride..2 * y * stride + ww * 6];
+            let bottom = &raw[(2 * y + 1) * stride..(2 * y + 1) * stride + ww * 6];
+            let j0 = y * ww;
+            for (x, (t, b)) in top.chunks_exact(6).zip(bottom.chunks_exact(6)).enumerate() {
+                let sum = |c: usize| {
+                    (u32::from(t[c]) + u32::from(t[c + 3]) + u32::from(b[c]) + u32::from(b[c + 3]))
+                        as f32
+                        * norm
+                };
+                rgb.r.data[j0 + x] = sum(0);
+                rgb.g.data[j0 + x] = sum(1);
+                rgb.b.data[j0 + x] = sum(2);
+            }
+        }
+        let gray = rgb.luminance();
+        return WorkImage {
+            input_width: input.0,
+            input_height: input.1,
+            factor: pre.max(1) * 2,
+            rgb,
+            gray,
+        };
+    }
     // Sum `f` input rows into one row of per-column channel sums, then sum
     // groups of `f` columns.
     let mut acc = vec![0u32; ww * f * 3];

@@ -78,7 +78,19 @@ impl Plane {
         for (row, dst) in self.data.chunks_exact(w).zip(tmp.data.chunks_exact_mut(w)) {
             let clamp = |i: isize| row[i.clamp(0, w as isize - 1) as usize];
             let mut acc: f32 = (-(r as isize)..=r as isize).map(clamp).sum();
-            for (x, d) in dst.iter_mut().enumerate() {
+            // Columns whose add and drop samples are both inside the row need
+            // no clamping.
+            let lo = r.min(w);
+            let hi = w.saturating_sub(r + 1).max(lo);
+            for (x, d) in dst.iter_mut().enumerate().take(lo) {
+                *d = acc / n;
+                acc += clamp(x as isize + r as isize + 1) - clamp(x as isize - r as isize);
+            }
+            for x in lo..hi {
+                dst[x] = acc / n;
+                acc += row[x + r + 1] - row[x - r];
+            }
+            for (x, d) in dst.iter_mut().enumerate().skip(hi) {
                 *d = acc / n;
                 acc += clamp(x as isize + r as isize + 1) - clamp(x as isize - r as isize);
             }

@@ -95,41 +95,41 @@ impl Mask {
 
     /// Fills holes: every false pixel not 4-connected to the border becomes true.
     pub fn fill_holes(&self) -> Mask {
-        let mut outside = vec![false; self.data.len()];
-        let mut stack = Vec::new();
         let (w, h) = (self.w, self.h);
+        // `out` starts as "foreground or not yet reached from the border"; the
+        // flood from the border clears the background it reaches.
+        let mut out = vec![true; self.data.len()];
+        let mut stack = Vec::new();
+        let seed = |i: usize, out: &mut [bool], stack: &mut Vec<usize>| {
+            if !self.data[i] && out[i] {
+                out[i] = false;
+                stack.push(i);
+            }
+        };
         for x in 0..w {
-            stack.push(x);
-            stack.push((h - 1) * w + x);
+            seed(x, &mut out, &mut stack);
+            seed((h - 1) * w + x, &mut out, &mut stack);
         }
         for y in 0..h {
-            stack.push(y * w);
-            stack.push(y * w + w - 1);
+            seed(y * w, &mut out, &mut stack);
+            seed(y * w + w - 1, &mut out, &mut stack);
         }
         while let Some(i) = stack.pop() {
-            if self.data[i] || outside[i] {
-                continue;
-            }
-            outside[i] = true;
             let (x, y) = (i % w, i / w);
             if x > 0 {
-                stack.push(i - 1);
+                seed(i - 1, &mut out, &mut stack);
             }
             if x + 1 < w {
-                stack.push(i + 1);
+                seed(i + 1, &mut out, &mut stack);
             }
             if y > 0 {
-                stack.push(i - w);
+                seed(i - w, &mut out, &mut stack);
             }
             if y + 1 < h {
-                stack.push(i + w);
+                seed(i + w, &mut out, &mut stack);
             }
         }
-        Mask {
-            w,
-            h,
-            data: outside.iter().map(|&o| !o).collect(),
-        }
+        Mask { w, h, data: out }
     }
 
     /// Majority filter over a (2r+1)² window: smooths ragged mask borders.
