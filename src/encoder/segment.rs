@@ -95,41 +95,41 @@ impl Mask {
 
     /// Fills holes: every false pixel not 4-connected to the border becomes true.
     pub fn fill_holes(&self) -> Mask {
-        let mut outside = vec![false; self.data.len()];
-        let mut stack = Vec::new();
         let (w, h) = (self.w, self.h);
+        // `out` starts as "foreground or not yet reached from the border"; the
+        // flood from the border clears the background it reaches.
+        let mut out = vec![true; self.data.len()];
+        let mut stack = Vec::new();
+        let seed = |i: usize, out: &mut [bool], stack: &mut Vec<usize>| {
+            if !self.data[i] && out[i] {
+                out[i] = false;
+                stack.push(i);
+            }
+        };
         for x in 0..w {
-            stack.push(x);
-            stack.push((h - 1) * w + x);
+            seed(x, &mut out, &mut stack);
+            seed((h - 1) * w + x, &mut out, &mut stack);
         }
         for y in 0..h {
-            stack.push(y * w);
-            stack.push(y * w + w - 1);
+            seed(y * w, &mut out, &mut stack);
+            seed(y * w + w - 1, &mut out, &mut stack);
         }
         while let Some(i) = stack.pop() {
-            if self.data[i] || outside[i] {
-                continue;
-            }
-            outside[i] = true;
             let (x, y) = (i % w, i / w);
             if x > 0 {
-                stack.push(i - 1);
+                seed(i - 1, &mut out, &mut stack);
             }
             if x + 1 < w {
-                stack.push(i + 1);
+                seed(i + 1, &mut out, &mut stack);
             }
             if y > 0 {
-                stack.push(i - w);
+                seed(i - w, &mut out, &mut stack);
             }
             if y + 1 < h {
-                stack.push(i + w);
+                seed(i + w, &mut out, &mut stack);
             }
         }
-        Mask {
-            w,
-            h,
-            data: outside.iter().map(|&o| !o).collect(),
-        }
+        Mask { w, h, data: out }
     }
 
     /// Majority filter over a (2r+1)² window: smooths ragged mask borders.
@@ -296,8 +296,27 @@ pub fn background(rgb: &Rgb, right_side_rows: f32) -> Background {
     }
     let mut distance = Plane::new(w, h);
     for y in 0..h {
+        // Along a row the quadratic surface is a + b·u + c·u² in u = x / w.
+        let v = y as f64 / h as f64;
+        let row_poly = |k: &[f64; 6]| {
+            [
+                (k[0] + k[2] * v + k[4] * v * v) as f32,
+                (k[1] + k[5] * v) as f32,
+                k[3] as f32,
+            ]
+        };
+        let polys = [row_poly(&coef[0]), row_poly(&coef[1]), row_poly(&coef[2])];
+        let du = 1.0 / w as f32;
+        let base = y * w;
         for x in 0..w {
-            distance.data[y * w + x] = model_distance(rgb, &coef, x, y, w, h);
+            let u = x as f32 * du;
+            let i = base + x;
+            let mut d2 = 0.0f32;
+            for (plane, p) in [&rgb.r, &rgb.g, &rgb.b].iter().zip(&polys) {
+                let d = plane.data[i] - (p[0] + u * (p[1] + u * p[2]));
+                d2 += d * d;
+            }
+            distance.data[i] = d2.sqrt();
         }
     }
     let mut border: Vec<f32> = samples
