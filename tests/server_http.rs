@@ -247,7 +247,7 @@ async fn models_round_trip_and_survive_a_restart() {
     .await;
     assert_eq!(status, 400);
     is_problem(&headers, &body, 400);
-    let (status, _, _) = http(
+    let (status, _, body) = http(
         server.addr,
         "GET",
         &format!("/v1/models/{id}/render?expression=nope"),
@@ -256,6 +256,12 @@ async fn models_round_trip_and_survive_a_restart() {
     )
     .await;
     assert_eq!(status, 400);
+    // The error names the expressions the model does have.
+    let detail = String::from_utf8_lossy(&body);
+    assert!(
+        detail.contains("nope") && detail.contains("this model has: neutral, happiness"),
+        "{detail}"
+    );
 
     // Restart on the same data folder: the model is still there.
     server.shutdown().await;
