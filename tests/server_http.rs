@@ -286,6 +286,36 @@ async fn models_round_trip_and_survive_a_restart() {
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn framework_errors_are_problem_json_too() {
+    let server = TestServer::start(config("framework-errors")).await;
+    // A query value of the wrong type, a path that is not UTF-8, a wrong method.
+    for (method, path, status) in [
+        ("GET", "/v1/models/builtin/render?jaw=abc", 400),
+        ("GET", "/v1/models/%FF", 400),
+        ("PATCH", "/v1/models/builtin", 405),
+    ] {
+        let (got, headers, body) = http(server.addr, method, path, "", b"").await;
+        assert_eq!(got, status, "{method} {path}");
+        is_problem(&headers, &body, status);
+        if status == 405 {
+            let v: serde_json::Value = serde_json::from_slice(&body).unwrap();
+            assert!(
+                headers.to_ascii_lowercase().contains("allow: get"),
+                "{headers}"
+            );
+            assert!(
+                v["detail"]
+                    .as_str()
+                    .unwrap()
+                    .contains("PATCH is not allowed"),
+                "{v}"
+            );
+        }
+    }
+    server.shutdown().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn limits_answer_429_and_503_with_retry_after() {
     let mut cfg = config("limits");
     cfg.upload_burst = 2;

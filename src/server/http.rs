@@ -8,13 +8,13 @@
 use super::assets;
 use super::export;
 use super::models::{ModelLookupError, ModelMeta, ServedModel, BUILTIN};
-use super::problem::Problem;
+use super::problem::{Problem, ProblemQuery};
 use super::{stream, AppState};
 use crate::face::FaceModel;
 use crate::pose::{FaceState, Poser};
 use crate::store::{ModelId, META_KEY};
 use axum::body::{Body, Bytes};
-use axum::extract::{ConnectInfo, Path, Query, Request, State};
+use axum::extract::{ConnectInfo, Path, Request, State};
 use axum::http::{header, HeaderValue, StatusCode, Uri};
 use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
@@ -50,6 +50,7 @@ pub fn router(state: Arc<AppState>) -> Router {
         .route("/v1/models/{id}/texture.png", get(texture))
         .route("/v1/models/{id}/render", get(render))
         .fallback(fallback)
+        .layer(middleware::from_fn(errors_as_problems))
         .layer(middleware::from_fn_with_state(
             state.clone(),
             count_requests,
@@ -70,6 +71,45 @@ async fn count_requests(State(state): State<Arc<AppState>>, req: Request, next: 
             .fetch_add(1, Ordering::Relaxed);
     }
     resp
+}
+
+/// Rewrites error replies that axum makes itself (a malformed path, 405
+/// Method Not Allowed, …) as problem documents, keeping their status and
+/// headers (`Allow`, `Retry-After`) and their text as the detail.
+async fn errors_as_problems(req: Request, next: Next) -> Response {
+    let method = req.method().clone();
+    let resp = next.run(req).await;
+    let status = resp.status();
+    let is_problem = resp
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .is_some_and(|v| v.as_bytes().starts_with(b"application/problem+json"));
+    if !(status.is_client_error() || status.is_server_error()) || is_problem {
+        return resp;
+    }
+    let (mut parts, body) = resp.into_parts();
+    let text = axum::body::to_bytes(body, 4096).await.unwrap_or_default();
+    let text = String::from_utf8_lossy(&text);
+    // (axum adds the `Allow` header of a 405 outside this layer.)
+    let detail = match text.trim() {
+        "" if status == StatusCode::METHOD_NOT_ALLOWED => {
+            format!("{method} is not allowed on this resource; the Allow header lists what is")
+        }
+        "" => status.canonical_reason().unwrap_or("error").to_owned(),
+        t => t.to_owned(),
+    };
+    let kind = status
+        .canonical_reason()
+        .unwrap_or("error")
+        .to_ascii_lowercase()
+        .replace(' ', "-");
+    let problem = Problem::new(status, &kind, detail).into_response();
+    let (problem_parts, problem_body) = problem.into_parts();
+    parts.headers.remove(header::CONTENT_LENGTH);
+    for (name, value) in problem_parts.headers.iter() {
+        parts.headers.insert(name.clone(), value.clone());
+    }
+    Response::from_parts(parts, problem_body)
 }
 
 async fn fallback(State(state): State<Arc<AppState>>, uri: Uri) -> Response {
@@ -368,15 +408,13 @@ pub fn state_from_query(model: &FaceModel, q: &PoseQuery) -> ApiResult<FaceState
         ..FaceState::default()
     };
     if let Some(name) = &q.expression {
-        let e = model
-            .expression(name)
-            .ok_or_else(|| {
-                let known: Vec<&str> = model.expressions.iter().map(|e| e.name.as_str()).collect();
-                Problem::bad_request(format!(
-                    "unknown expression {name:?}; this model has: {}",
-                    known.join(", ")
-                ))
-            })?;
+        let e = model.expression(name).ok_or_else(|| {
+            let known: Vec<&str> = model.expressions.iter().map(|e| e.name.as_str()).collect();
+            Problem::bad_request(format!(
+                "unknown expression {name:?}; this model has: {}",
+                known.join(", ")
+            ))
+        })?;
         s.contractions.clone_from(&e.contractions);
         s.jaw = e.jaw;
     }
@@ -439,7 +477,7 @@ async fn posed_mesh(
 async fn mesh_json(
     State(state): State<Arc<AppState>>,
     Path(id): Path<String>,
-    Query(q): Query<PoseQuery>,
+    ProblemQuery(q): ProblemQuery<PoseQuery>,
 ) -> ApiResult<Response> {
     let (m, posed) = posed_mesh(&state, &id, q).await?;
     Ok(Json(json!({
@@ -465,7 +503,7 @@ fn with_type(body: impl IntoResponse, ctype: &'static str) -> Response {
 async fn mesh_obj(
     State(state): State<Arc<AppState>>,
     Path(id): Path<String>,
-    Query(q): Query<PoseQuery>,
+    ProblemQuery(q): ProblemQuery<PoseQuery>,
 ) -> ApiResult<Response> {
     let (m, posed) = posed_mesh(&state, &id, q).await?;
     Ok(with_type(
@@ -477,7 +515,7 @@ async fn mesh_obj(
 async fn mesh_glb(
     State(state): State<Arc<AppState>>,
     Path(id): Path<String>,
-    Query(q): Query<PoseQuery>,
+    ProblemQuery(q): ProblemQuery<PoseQuery>,
 ) -> ApiResult<Response> {
     let (m, posed) = posed_mesh(&state, &id, q).await?;
     let bytes = export::glb(
@@ -503,7 +541,7 @@ async fn texture(
 async fn render(
     State(state): State<Arc<AppState>>,
     Path(id): Path<String>,
-    Query(q): Query<PoseQuery>,
+    ProblemQuery(q): ProblemQuery<PoseQuery>,
 ) -> ApiResult<Response> {
     use crate::render::{FrameEncoder, ImageFormat, RenderMode, Renderer};
     let (w, h) = (q.width.unwrap_or(512), q.height.unwrap_or(512));
