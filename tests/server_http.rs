@@ -247,7 +247,7 @@ async fn models_round_trip_and_survive_a_restart() {
     .await;
     assert_eq!(status, 400);
     is_problem(&headers, &body, 400);
-    let (status, _, _) = http(
+    let (status, _, body) = http(
         server.addr,
         "GET",
         &format!("/v1/models/{id}/render?expression=nope"),
@@ -256,6 +256,12 @@ async fn models_round_trip_and_survive_a_restart() {
     )
     .await;
     assert_eq!(status, 400);
+    // The error names the expressions the model does have.
+    let detail = String::from_utf8_lossy(&body);
+    assert!(
+        detail.contains("nope") && detail.contains("this model has: neutral, happiness"),
+        "{detail}"
+    );
 
     // Restart on the same data folder: the model is still there.
     server.shutdown().await;
@@ -275,6 +281,36 @@ async fn models_round_trip_and_survive_a_restart() {
     for bad in ["..%2F..%2Fetc", "AAAAAAAAAAAAAAAAAAAAAAAAAA", "x"] {
         let (status, _, _) = http(server.addr, "GET", &format!("/v1/models/{bad}"), "", b"").await;
         assert_eq!(status, 404, "{bad}");
+    }
+    server.shutdown().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn framework_errors_are_problem_json_too() {
+    let server = TestServer::start(config("framework-errors")).await;
+    // A query value of the wrong type, a path that is not UTF-8, a wrong method.
+    for (method, path, status) in [
+        ("GET", "/v1/models/builtin/render?jaw=abc", 400),
+        ("GET", "/v1/models/%FF", 400),
+        ("PATCH", "/v1/models/builtin", 405),
+    ] {
+        let (got, headers, body) = http(server.addr, method, path, "", b"").await;
+        assert_eq!(got, status, "{method} {path}");
+        is_problem(&headers, &body, status);
+        if status == 405 {
+            let v: serde_json::Value = serde_json::from_slice(&body).unwrap();
+            assert!(
+                headers.to_ascii_lowercase().contains("allow: get"),
+                "{headers}"
+            );
+            assert!(
+                v["detail"]
+                    .as_str()
+                    .unwrap()
+                    .contains("PATCH is not allowed"),
+                "{v}"
+            );
+        }
     }
     server.shutdown().await;
 }

@@ -66,6 +66,17 @@ pub struct Args {
     /// `mimic` (this server) or `anchor` (the yardstick server).
     #[arg(long, default_value = "mimic")]
     pub protocol: String,
+    /// After events, keep polling without sleeping for this many µs before
+    /// blocking again (0 = always block). Spinning through a frame's burst
+    /// saves a wake-up per message, for this process and for the sender
+    /// side of loopback, which otherwise pays to wake a sleeping reader.
+    /// Empty polls yield the core, so spinning never delays the server.
+    #[arg(long, default_value_t = 200)]
+    pub spin_us: u64,
+    /// Ask the kernel to delay ACKs after each read (TCP_QUICKACK off) instead
+    /// of acknowledging every frame at once.
+    #[arg(long)]
+    pub delayed_ack: bool,
     /// Payload bytes per frame for `--protocol anchor`.
     #[arg(long, default_value_t = 3000)]
     pub size: usize,
@@ -97,15 +108,8 @@ fn connect(args: &Args, path: &str) -> std::io::Result<TcpStream> {
 }
 
 fn hello_frame(role: Role, room: &str, model: &str, output: Option<Output>) -> Vec<u8> {
-    let msg = ClientMessage::Hello(Hello {
-        version_min: 1,
-        version_max: 1,
-        role,
-        room: room.into(),
-        model: model.into(),
-        output,
-    });
-    ws::client_frame(2, &to_binary(&msg))
+    let msg = ClientMessage::Hello(Hello::current(role, room, model, output));
+    ws::client_frame(&to_binary(&msg))
 }
 
 fn room_name(r: usize) -> String {
@@ -178,12 +182,22 @@ fn receiver_thread(
     let mut buf = vec![0u8; 64 * 1024];
     let mut lat = Vec::with_capacity(1 << 16);
     let (w0, w1) = (shared.window.start_us, shared.window.end_us);
+    let spin = Duration::from_micros(args.spin_us);
+    let mut last_event = Instant::now();
     while !shared.stop.load(Ordering::Relaxed) {
-        if poll
-            .poll(&mut events, Some(Duration::from_millis(50)))
-            .is_err()
-        {
+        let timeout = if last_event.elapsed() < spin {
+            Duration::ZERO
+        } else {
+            Duration::from_millis(50)
+        };
+        if poll.poll(&mut events, Some(timeout)).is_err() {
             continue;
+        }
+        if !events.is_empty() {
+            last_event = Instant::now();
+        } else if timeout.is_zero() {
+            // Spinning: give the core to the server if it wants it.
+            std::thread::yield_now();
         }
         for ev in events.iter() {
             let Some((sock, scan, got)) = socks.get_mut(ev.token().0) else {
@@ -213,6 +227,14 @@ fn receiver_thread(
                                 }
                             }
                         });
+                        if args.delayed_ack {
+                            let _ = socket2::SockRef::from(&*sock).set_tcp_quickack(false);
+                        }
+                        // A short read drained the socket (epoll(7), stream
+                        // sockets): the next byte raises a new edge.
+                        if n < buf.len() {
+                            break;
+                        }
                     }
                     Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => break,
                     Err(_) => break,
@@ -288,7 +310,7 @@ fn sender_thread(args: Args, shared: Arc<Shared>, ready: Arc<Barrier>) {
         let frame = if anchor {
             payload[0..8].copy_from_slice(&(seq[r] as u64).to_le_bytes());
             payload[8..16].copy_from_slice(&(ts * 1000).to_le_bytes());
-            ws::client_frame(2, &payload)
+            ws::client_frame(&payload)
         } else {
             let t = seq[r] as f32 * 0.2;
             let msg = ClientMessage::Frame(SenderFrame {
@@ -301,7 +323,7 @@ fn sender_thread(args: Args, shared: Arc<Shared>, ready: Arc<Barrier>) {
                     gaze: None,
                 },
             });
-            ws::client_frame(2, &to_binary(&msg))
+            ws::client_frame(&to_binary(&msg))
         };
         let _ = sock.set_nonblocking(false);
         if sock.write_all(&frame).is_err() {
