@@ -353,9 +353,7 @@ pub(crate) fn triangle_fixed<const N: usize, S: FixedShader<N>>(
         let grad = pl.dx[k].abs() + pl.dy[k].abs();
         // Gradient rounding (relative to the attribute's spread over the
         // triangle's size), pixel-centre slack, and fixed-point stepping.
-        let tol = grad * CENTRE_SLACK
-            + spread * fuzz
-            + 4.0 * ext / S::SCALE[k];
+        let tol = grad * CENTRE_SLACK + spread * fuzz + 4.0 * ext / S::SCALE[k];
         trusted &= vmin - tol >= lo && vmax + tol < hi;
         step[k] = round_i32(pl.dx[k] * S::SCALE[k]);
         base[k] = round_i32(pl.c[k] * S::SCALE[k]);
