@@ -411,9 +411,12 @@ fn encode_mcu(
     }
     let Scratch { luma, block: d } = scratch;
     for (y, out) in luma.chunks_exact_mut(16).enumerate() {
-        for (o, p) in out.iter_mut().zip(mcu.row(y).chunks_exact(4)) {
-            // As i32, so that the conversions to f32 vectorise.
-            let p = u32::from_le_bytes([p[0], p[1], p[2], p[3]]) as i32;
+        let mut px = [0i32; 16];
+        for (o, p) in px.iter_mut().zip(mcu.row(y).chunks_exact(4)) {
+            *o = u32::from_le_bytes([p[0], p[1], p[2], p[3]]) as i32;
+        }
+        // A separate straight loop over i32s, so that it vectorises.
+        for (o, &p) in out.iter_mut().zip(&px) {
             let (r, g, b) = (
                 (p & 0xff) as f32,
                 (p >> 8 & 0xff) as f32,
