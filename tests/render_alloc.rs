@@ -1,4 +1,4 @@
-//! The renderer and encoder do not allocate per frame in the steady state
+//! The renderer and encoder (raw and JPEG) do not allocate per frame in the steady state
 //! (issue 3, item 5): counted with a global allocator in this test binary
 //! only, so it cannot disturb other tests.
 #![forbid(unsafe_code)]
@@ -26,6 +26,7 @@ fn steady_state_frames_do_not_allocate() {
     let texture = Arc::new(Texture::from_rgba(2, 2, &[180; 16]).unwrap());
     let mut renderer = Renderer::new(128, 128);
     let mut encoder = FrameEncoder::new();
+    let mut jpeg = FrameEncoder::new();
     for mode in RenderMode::ALL {
         let mut opts = RenderOptions::with_mode(mode);
         opts.texture = Some(texture.clone());
@@ -38,13 +39,18 @@ fn steady_state_frames_do_not_allocate() {
             let f = renderer.render(&model, &posed, &opts);
             let n = encoder.encode(f, ImageFormat::Raw).unwrap().len();
             assert_eq!(n, 128 * 128 * 4);
+            let n = jpeg
+                .encode(f, ImageFormat::Jpeg { quality: 80 })
+                .unwrap()
+                .len();
+            assert!(n > 100);
             let change = region.change();
             change.allocations + change.reallocations
         };
-        for k in 0..3 {
-            frame(k); // warm-up: buffers grow to size
+        for k in 0..7 {
+            frame(k); // warm-up: buffers grow to size (each of the 7 poses once)
         }
-        let during: usize = (3..20).map(&mut frame).sum();
+        let during: usize = (7..24).map(&mut frame).sum();
         assert_eq!(during, 0, "{mode}: {during} allocations in 17 frames");
     }
 }
