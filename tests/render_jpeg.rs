@@ -8,7 +8,9 @@ use mimic::render::{testface, FrameEncoder, ImageFormat, RenderOptions, Renderer
 
 fn encode(rgba: &[u8], w: u16, h: u16, quality: u8) -> Vec<u8> {
     let mut out = Vec::new();
-    JpegEncoder::new().encode(rgba, w, h, quality, &mut out);
+    JpegEncoder::new()
+        .encode(rgba, w, h, quality, &mut out)
+        .expect("valid input");
     out
 }
 
@@ -58,6 +60,15 @@ fn a_rendered_face_decodes_close_to_the_frame() {
     let mut enc = FrameEncoder::new();
     let via_frame_encoder = enc.encode(&f, ImageFormat::Jpeg { quality: 80 }).unwrap();
     assert_eq!(via_frame_encoder, &encode(&frame, 256, 256, 80)[..]);
+}
+
+#[test]
+fn mismatched_input_is_an_error_not_a_panic() {
+    let mut enc = JpegEncoder::new();
+    let mut out = Vec::new();
+    assert!(enc.encode(&[0; 15], 2, 2, 80, &mut out).is_err());
+    assert!(enc.encode(&[], 0, 4, 80, &mut out).is_err());
+    assert!(enc.encode(&[0; 16], 2, 2, 0, &mut out).is_ok()); // quality clamped
 }
 
 #[test]

@@ -95,6 +95,8 @@ pub enum EncodeError {
     },
     #[error("PNG encoding failed: {0}")]
     Png(#[from] png::EncodingError),
+    #[error(transparent)]
+    Jpeg(#[from] super::jpeg::JpegError),
 }
 
 /// Encodes frames into a buffer it keeps between calls.
@@ -145,7 +147,7 @@ impl FrameEncoder {
                     }
                 };
                 self.jpeg
-                    .encode(&frame.rgba, w, h, quality.clamp(1, 100), &mut self.out);
+                    .encode(&frame.rgba, w, h, quality.clamp(1, 100), &mut self.out)?;
             }
         }
         Ok(&self.out)

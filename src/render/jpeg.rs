@@ -295,9 +295,23 @@ impl JpegEncoder {
     }
 
     /// Appends the JPEG of an RGBA8 image (`width × height`, rows top first,
-    /// alpha ignored) to `out`. The caller checks that `rgba` holds exactly
-    /// `width × height × 4` bytes and that both sides are 1–65535.
-    pub fn encode(&mut self, rgba: &[u8], width: u16, height: u16, quality: u8, out: &mut Vec<u8>) {
+    /// alpha ignored) to `out`, at quality 1–100 (clamped).
+    pub fn encode(
+        &mut self,
+        rgba: &[u8],
+        width: u16,
+        height: u16,
+        quality: u8,
+        out: &mut Vec<u8>,
+    ) -> Result<(), JpegError> {
+        let expected = width as usize * height as usize * 4;
+        if width == 0 || height == 0 || rgba.len() != expected {
+            return Err(JpegError {
+                width,
+                height,
+                got: rgba.len(),
+            });
+        }
         let quality = quality.clamp(1, 100);
         if self.tables.as_ref().is_none_or(|t| t.quality != quality) {
             self.tables = Some(Box::new(Tables::new(quality)));
@@ -338,7 +352,18 @@ impl JpegEncoder {
         }
         bw.finish();
         out.extend_from_slice(&[0xff, 0xd9]);
+        Ok(())
     }
+}
+
+/// An image the encoder cannot take: an empty side, or pixel data that is
+/// not `width × height × 4` bytes.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("cannot encode a {width}x{height} JPEG from {got} bytes of RGBA (need both sides ≥ 1 and width × height × 4 bytes)")]
+pub struct JpegError {
+    pub width: u16,
+    pub height: u16,
+    pub got: usize,
 }
 
 /// A 16×16 macroblock of RGBA bytes: row y starts at `px[y * stride]`.
