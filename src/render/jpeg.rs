@@ -14,21 +14,11 @@
 //! It does not write progressive, arithmetic-coded, restart-marked or
 //! optimised-Huffman JPEGs, and reads nothing.
 
+use super::jpeg_bits::{category, BitWriter};
+use super::jpeg_dct::{fdct, AAN_SCALE};
 use super::jpeg_tables::{
     huffman_codes, quant_tables, HuffSpec, CHROMA_AC, CHROMA_DC, LUMA_AC, LUMA_DC, ZIGZAG,
 };
-
-/// AAN scale factors: `cos(kπ/16)·√2` for k ≥ 1, 1 for k = 0.
-const AAN_SCALE: [f32; 8] = [
-    1.0,
-    1.387_039_8,
-    1.306_563,
-    1.175_875_6,
-    1.0,
-    0.785_694_96,
-    0.541_196_1,
-    0.275_899_38,
-];
 
 /// Tables derived from one quality setting.
 struct Tables {
@@ -82,58 +72,6 @@ impl std::fmt::Debug for JpegEncoder {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("JpegEncoder").finish_non_exhaustive()
     }
-}
-
-/// Appends `bits` (right-aligned, `len` ≤ 27 of them) to the entropy-coded
-/// segment, stuffing a zero byte after every 0xFF (T.81 B.1.1.5).
-struct BitWriter<'a> {
-    out: &'a mut Vec<u8>,
-    acc: u64,
-    n: u32,
-}
-
-impl BitWriter<'_> {
-    #[inline(always)]
-    fn put(&mut self, bits: u32, len: u32) {
-        self.acc = (self.acc << len) | bits as u64;
-        self.n += len;
-        if self.n >= 32 {
-            self.n -= 32;
-            let word = ((self.acc >> self.n) as u32).to_be_bytes();
-            if word.contains(&0xff) {
-                for b in word {
-                    self.out.push(b);
-                    if b == 0xff {
-                        self.out.push(0);
-                    }
-                }
-            } else {
-                self.out.extend_from_slice(&word);
-            }
-        }
-    }
-
-    /// Pads the last byte with 1-bits (T.81 F.1.2.3) and writes what is left.
-    fn finish(mut self) {
-        let pad = (8 - self.n % 8) % 8;
-        self.put((1 << pad) - 1, pad);
-        while self.n >= 8 {
-            self.n -= 8;
-            let b = (self.acc >> self.n) as u8;
-            self.out.push(b);
-            if b == 0xff {
-                self.out.push(0);
-            }
-        }
-    }
-}
-
-/// Size category of a coefficient and its extra bits (T.81 F.1.2.1).
-#[inline(always)]
-fn category(v: i32) -> (u32, u32) {
-    let s = 32 - v.unsigned_abs().leading_zeros();
-    let bits = if v < 0 { v - 1 } else { v } as u32 & ((1u32 << s) - 1);
-    (s, bits)
 }
 
 /// Rounds to the nearest integer (halves to even) for |v| < 2²²: adding
@@ -196,59 +134,6 @@ fn encode_constant(bw: &mut BitWriter<'_>, sample: f32, pred: &mut i32, t: &Tabl
     bw.put((code as u32) << s | bits, len as u32 + s);
     let (eob, eob_len) = t.ac[c][0x00];
     bw.put(eob as u32, eob_len as u32);
-}
-
-/// One 1-D AAN DCT pass over eight vectors (`d[i]` = sample i of eight
-/// independent signals), in place (outputs unscaled, see [`AAN_SCALE`]).
-// `lane` runs over the eight signals of every vector in lockstep.
-#[allow(clippy::needless_range_loop)]
-#[inline(always)]
-fn dct_pass(d: &mut [[f32; 8]; 8]) {
-    for lane in 0..8 {
-        let x = |i: usize| d[i][lane];
-        let (t0, t7) = (x(0) + x(7), x(0) - x(7));
-        let (t1, t6) = (x(1) + x(6), x(1) - x(6));
-        let (t2, t5) = (x(2) + x(5), x(2) - x(5));
-        let (t3, t4) = (x(3) + x(4), x(3) - x(4));
-        // Even part.
-        let (t10, t13) = (t0 + t3, t0 - t3);
-        let (t11, t12) = (t1 + t2, t1 - t2);
-        let z1 = (t12 + t13) * std::f32::consts::FRAC_1_SQRT_2;
-        // Odd part.
-        let (o10, o11, o12) = (t4 + t5, t5 + t6, t6 + t7);
-        let z5 = (o10 - o12) * 0.382_683_43;
-        let z2 = 0.541_196_1 * o10 + z5;
-        let z4 = 1.306_563 * o12 + z5;
-        let z3 = o11 * std::f32::consts::FRAC_1_SQRT_2;
-        let (z11, z13) = (t7 + z3, t7 - z3);
-        d[0][lane] = t10 + t11;
-        d[4][lane] = t10 - t11;
-        d[2][lane] = t13 + z1;
-        d[6][lane] = t13 - z1;
-        d[5][lane] = z13 + z2;
-        d[3][lane] = z13 - z2;
-        d[1][lane] = z11 + z4;
-        d[7][lane] = z11 - z4;
-    }
-}
-
-#[allow(clippy::needless_range_loop)]
-fn transpose(d: &mut [[f32; 8]; 8]) {
-    for i in 0..8 {
-        for j in i + 1..8 {
-            let t = d[i][j];
-            d[i][j] = d[j][i];
-            d[j][i] = t;
-        }
-    }
-}
-
-/// 2-D forward DCT of rows of samples; the result is transposed:
-/// `d[u][v]` is the coefficient of horizontal frequency u, vertical v.
-fn fdct(d: &mut [[f32; 8]; 8]) {
-    dct_pass(d);
-    transpose(d);
-    dct_pass(d);
 }
 
 /// DCT, quantisation and coding of one block of level-shifted samples.

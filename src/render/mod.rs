@@ -40,6 +40,8 @@ mod eyes;
 mod fill;
 pub mod font;
 pub mod jpeg;
+mod jpeg_bits;
+mod jpeg_dct;
 mod jpeg_tables;
 pub mod light;
 mod line;

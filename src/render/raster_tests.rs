@@ -1,0 +1,160 @@
+//! Tests of the rasterizer: shared edges, depth order, fixed-point planes,
+//! slivers, and textured spans on tiny textures.
+
+use super::*;
+use crate::render::spans::{FlatSpan, GouraudSpan, TexturedSpan};
+use crate::render::texture::Texture;
+
+fn target(w: usize, h: usize) -> (Vec<u8>, Vec<u32>, Vec<[u32; 2]>) {
+    (vec![0; w * h * 4], vec![0; w * h], vec![[u32::MAX, 0]; h])
+}
+
+#[test]
+fn shared_edges_cover_every_pixel_exactly_once() {
+    // A square split into two triangles, with awkward fractional corners,
+    // drawn additively through a counting shader.
+    struct Count;
+    impl SpanShader<1> for Count {
+        fn span(&self, rgba: &mut [u8], _: &mut [u32], _: u32, _: [f32; 1], _: [f32; 1]) {
+            for px in rgba.chunks_exact_mut(4) {
+                px[0] += 1;
+            }
+        }
+    }
+    let (mut rgba, mut depth, mut dirty) = target(16, 16);
+    let mut t = Target {
+        rgba: &mut rgba,
+        depth: &mut depth,
+        dirty: &mut dirty,
+        epoch: 1 << 24,
+        width: 16,
+        height: 16,
+    };
+    let a = [2.3, 1.7];
+    let b = [13.6, 2.2];
+    let c = [12.9, 14.4];
+    let d = [1.1, 13.5];
+    triangle(&mut t, [a, b, c], [[0.0]; 3], &Count);
+    triangle(&mut t, [a, c, d], [[0.0]; 3], &Count);
+    assert!(rgba.chunks_exact(4).all(|p| p[0] <= 1), "overlap");
+    let covered = rgba.chunks_exact(4).filter(|p| p[0] == 1).count();
+    // Area of the quad by the shoelace formula is about 137 pixels.
+    assert!((125..=150).contains(&covered), "{covered}");
+    // The quad's middle is covered: no crack along the diagonal.
+    for y in 4..12 {
+        for x in 4..12 {
+            assert_eq!(rgba[(y * 16 + x) * 4], 1, "hole at {x},{y}");
+        }
+    }
+}
+
+#[test]
+fn textured_spans_sample_one_texel_textures_and_wild_coordinates() {
+    let tex = Texture::solid([200, 100, 50, 255]);
+    for uv in [0.5, -1e30, 1e30, f32::NAN] {
+        let (mut rgba, mut depth, mut dirty) = target(8, 8);
+        let mut t = Target {
+            rgba: &mut rgba,
+            depth: &mut depth,
+            dirty: &mut dirty,
+            epoch: 1 << 24,
+            width: 8,
+            height: 8,
+        };
+        let tri = [[0.0, 0.0], [8.0, 0.0], [0.0, 8.0]];
+        let full = 255.0;
+        let a = [[100.0, uv, uv, 1.0, full, full, full]; 3];
+        triangle(&mut t, tri, a, &TexturedSpan(&tex.levels()[0]));
+        assert_eq!(&rgba[0..4], &[199, 99, 49, 255], "uv {uv}");
+    }
+}
+
+#[test]
+fn nearer_triangle_wins_whatever_the_order() {
+    for order in [false, true] {
+        let (mut rgba, mut depth, mut dirty) = target(8, 8);
+        let mut t = Target {
+            rgba: &mut rgba,
+            depth: &mut depth,
+            dirty: &mut dirty,
+            epoch: 1 << 24,
+            width: 8,
+            height: 8,
+        };
+        let tri = [[0.0, 0.0], [8.0, 0.0], [0.0, 8.0]];
+        let near = FlatSpan([255, 0, 0, 255]);
+        let far = FlatSpan([0, 0, 255, 255]);
+        if order {
+            triangle_fixed(&mut t, tri, [[2.0]; 3], &near);
+            triangle_fixed(&mut t, tri, [[1.0]; 3], &far);
+        } else {
+            triangle_fixed(&mut t, tri, [[1.0]; 3], &far);
+            triangle_fixed(&mut t, tri, [[2.0]; 3], &near);
+        }
+        assert_eq!(&rgba[0..4], &[255, 0, 0, 255]);
+    }
+}
+
+/// Draws one Gouraud triangle into a fresh target and returns the pixels.
+fn gouraud(w: usize, h: usize, p: [[f32; 2]; 3], attr: [[f32; 4]; 3]) -> Vec<u8> {
+    let (mut rgba, mut depth, mut dirty) = target(w, h);
+    let mut t = Target {
+        rgba: &mut rgba,
+        depth: &mut depth,
+        dirty: &mut dirty,
+        epoch: 1 << 24,
+        width: w,
+        height: h,
+    };
+    triangle_fixed(&mut t, p, attr, &GouraudSpan);
+    rgba
+}
+
+#[test]
+fn fixed_point_planes_interpolate_colours() {
+    // Red rises left to right, green top to bottom; the pixel at column x
+    // of a 64-wide triangle has red ≈ 4x.
+    let p = [[0.0, 0.0], [64.0, 0.0], [0.0, 64.0]];
+    let attr = [
+        [1000.0, 0.5, 0.5, 100.5],
+        [1000.0, 256.0 - 0.5, 0.5, 100.5],
+        [1000.0, 0.5, 255.5, 100.5],
+    ];
+    let rgba = gouraud(64, 64, p, attr);
+    for (x, y) in [(0usize, 0usize), (10, 5), (31, 20), (50, 3), (2, 60)] {
+        let px = &rgba[(y * 64 + x) * 4..][..4];
+        let (er, eg) = (
+            255.0 * (x as f32 + 0.5) / 64.0,
+            255.0 * (y as f32 + 0.5) / 64.0,
+        );
+        assert!((px[0] as f32 - er).abs() <= 1.0, "red at {x},{y}: {px:?}");
+        assert!((px[1] as f32 - eg).abs() <= 1.0, "green at {x},{y}: {px:?}");
+        assert_eq!((px[2], px[3]), (100, 255));
+    }
+}
+
+#[test]
+fn slivers_with_steep_gradients_stay_in_range() {
+    // Nearly degenerate triangles whose colour swings 0 → 255 across a
+    // fraction of a pixel: drawn (or not) without channels wrapping.
+    for k in 0..200 {
+        let f = k as f32 * 0.013;
+        let p = [
+            [1.0 + f, 0.3],
+            [30.0, 17.0 + f * 0.01],
+            [1.0 + f + 1e-3, 0.31 + f],
+        ];
+        let attr = [
+            [10.0, 0.5, 255.5, 0.5],
+            [2e7, 255.5, 0.5, 0.5],
+            [10.0, 0.5, 0.5, 255.5],
+        ];
+        let rgba = gouraud(32, 32, p, attr);
+        for px in rgba.chunks_exact(4).filter(|px| px[3] == 255) {
+            // Written pixels are convex mixes of the three colours (sum
+            // 255); a channel wrapping past 0 or 255 would move it by 256.
+            let sum: u32 = px[..3].iter().map(|&c| c as u32).sum();
+            assert!((250..=259).contains(&sum), "pixel {px:?} in sliver {k}");
+        }
+    }
+}
