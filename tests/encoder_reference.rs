@@ -23,6 +23,14 @@ struct Truth {
     uncertain: Vec<String>,
 }
 
+/// The 28 frontal FDP points dlib's 68-point detector also gives (issue item
+/// 9's anchor): eye corners, lids, pupils, brows, lips, 9.3 9.15 9.12, 2.1.
+const DLIB28: [&str; 28] = [
+    "3.7", "3.8", "3.11", "3.12", "3.1", "3.2", "3.3", "3.4", "3.5", "3.6", "4.1", "4.2", "4.3",
+    "4.4", "4.5", "4.6", "8.1", "8.2", "8.3", "8.4", "8.9", "8.10", "2.2", "2.3", "9.3", "9.15",
+    "9.12", "2.1",
+];
+
 fn dist(a: [f32; 2], b: [f32; 2]) -> f32 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
 }
@@ -76,6 +84,7 @@ fn london_set_normalised_mean_error() {
     assert!(!people.is_empty());
     let mut per_point: [BTreeMap<String, Vec<f32>>; 2] = [BTreeMap::new(), BTreeMap::new()];
     let mut view_nme = [Vec::new(), Vec::new()];
+    let mut dlib_nme = Vec::new();
     for person in &people {
         let read = |p: &Path| std::fs::read(p).unwrap();
         let front = read(&dir.join(format!("{person}_03.jpg")));
@@ -99,6 +108,14 @@ fn london_set_normalised_mean_error() {
             let scored: Vec<f32> = errs.iter().filter(|e| !e.2).map(|e| e.1).collect();
             let nme = scored.iter().sum::<f32>() / scored.len().max(1) as f32;
             view_nme[k].push(nme);
+            if k == 0 {
+                let d: Vec<f32> = errs
+                    .iter()
+                    .filter(|e| DLIB28.contains(&e.0.as_str()))
+                    .map(|e| e.1)
+                    .collect();
+                dlib_nme.push(d.iter().sum::<f32>() / d.len().max(1) as f32);
+            }
             if std::env::var_os("MIMIC_ENCODER_WORST").is_some() {
                 let worst: Vec<String> = errs
                     .iter()
@@ -111,6 +128,9 @@ fn london_set_normalised_mean_error() {
                 per_point[k].entry(name).or_default().push(e);
             }
             line += &format!(" {} {:.4}", if k == 0 { "front" } else { "profile" }, nme);
+            if k == 0 {
+                line += &format!(" (dlib-28 {:.4})", dlib_nme[dlib_nme.len() - 1]);
+            }
         }
         println!("{line}");
         if let (Some(dir_out), Ok(e)) = (&overlays, &enc) {
@@ -152,13 +172,6 @@ fn london_set_normalised_mean_error() {
         }
         println!("{text}");
     }
-    // The 28 frontal FDP points dlib's 68-point detector also gives (issue
-    // item 9's anchor): eye corners, lids, pupils, brows, lips, 9.3 9.15 9.12, 2.1.
-    const DLIB28: [&str; 28] = [
-        "3.7", "3.8", "3.11", "3.12", "3.1", "3.2", "3.3", "3.4", "3.5", "3.6", "4.1", "4.2",
-        "4.3", "4.4", "4.5", "4.6", "8.1", "8.2", "8.3", "8.4", "8.9", "8.10", "2.2", "2.3", "9.3",
-        "9.15", "9.12", "2.1",
-    ];
     let sub: Vec<f32> = DLIB28
         .iter()
         .map(|n| {
@@ -176,8 +189,21 @@ fn london_set_normalised_mean_error() {
         "OVERALL NME: front {nf:.4}  profile {np:.4}  ({} people)",
         people.len()
     );
+    // Held-out style check of the global constants: both halves of the set
+    // should score alike (a constant fitted to some people would not).
+    let half = people.len() / 2;
+    for (name, range) in [("first", 0..half), ("last", half..people.len())] {
+        let m = |v: &[f32]| v[range.clone()].iter().sum::<f32>() / range.len().max(1) as f32;
+        println!(
+            "{name} {} people: front {:.4}  dlib-28 {:.4}  profile {:.4}",
+            range.len(),
+            m(&view_nme[0]),
+            m(&dlib_nme),
+            m(&view_nme[1])
+        );
+    }
     // Regression bounds well above the measured values (see BENCHMARKS.md);
     // a broken pipeline (missing points count 1.0) fails them.
-    assert!(nf < 0.13, "frontal NME {nf}");
-    assert!(np < 0.08, "profile NME {np}");
+    assert!(nf < 0.10, "frontal NME {nf}");
+    assert!(np < 0.07, "profile NME {np}");
 }

@@ -23,8 +23,11 @@ pub struct EyeFit {
     pub quality: f32,
 }
 
+/// A list of pixel offsets from a centre.
+type Offsets = Vec<(isize, isize)>;
+
 /// Pixel offsets whose distance from the centre lies in [r0, r1].
-fn annulus(r0: f32, r1: f32) -> Vec<(isize, isize)> {
+fn annulus(r0: f32, r1: f32) -> Offsets {
     let rr = r1.ceil() as isize;
     let mut v = Vec::new();
     for dy in -rr..=rr {
@@ -54,7 +57,7 @@ const SCLERA_WEIGHT: f32 = 0.3;
 /// Refines a pupil estimate: the circle (centre within ±`search` px, radius in
 /// 0.75–1.2 × `r_guess`) whose inside is darkest relative to the ring around it.
 pub fn fit_iris(gray: &Plane, guess: [f32; 2], r_guess: f32, search: f32) -> ([f32; 2], f32, f32) {
-    let radii: Vec<(f32, Vec<(isize, isize)>, Vec<(isize, isize)>)> = (0..4)
+    let radii: Vec<(f32, Offsets, Offsets)> = (0..4)
         .map(|k| {
             let r = r_guess * (0.75 + 0.15 * k as f32);
             (r, annulus(0.0, r), annulus(r * 1.15, r * 1.6))
