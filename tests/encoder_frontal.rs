@@ -102,8 +102,22 @@ fn drawn_face() -> RgbImage {
         fill_ellipse(&mut img, (cx, 271.0), 27.0, 10.0, [235, 232, 228]); // sclera
         fill_ellipse(&mut img, (cx, 270.0), 9.5, 9.5, [70, 50, 40]); // iris
         fill_ellipse(&mut img, (cx, 270.0), 4.0, 4.0, [20, 15, 15]); // pupil
-        fill_rect(&mut img, cx as u32 - 27, 259, cx as u32 + 27, 262, [50, 35, 30]); // lashes
-        fill_rect(&mut img, cx as u32 - 33, 236, cx as u32 + 33, 246, [75, 55, 45]); // brow
+        fill_rect(
+            &mut img,
+            cx as u32 - 27,
+            259,
+            cx as u32 + 27,
+            262,
+            [50, 35, 30],
+        ); // lashes
+        fill_rect(
+            &mut img,
+            cx as u32 - 33,
+            236,
+            cx as u32 + 33,
+            246,
+            [75, 55, 45],
+        ); // brow
     }
     // Nose base and nostrils.
     fill_ellipse(&mut img, (287.0, 365.0), 8.0, 5.0, [90, 55, 45]);
