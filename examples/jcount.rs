@@ -17,10 +17,13 @@ fn main() {
             out.clear();
             let mut j = jpeg_encoder::Encoder::new(&mut out, 80);
             j.set_sampling_factor(jpeg_encoder::SamplingFactor::F_2_2);
-            j.encode(&frame.rgba, 256, 256, jpeg_encoder::ColorType::Rgba).unwrap();
+            j.encode(&frame.rgba, 256, 256, jpeg_encoder::ColorType::Rgba)
+                .unwrap();
             out.len()
         } else {
-            enc.encode(&frame, ImageFormat::Jpeg { quality: 80 }).unwrap().len()
+            enc.encode(&frame, ImageFormat::Jpeg { quality: 80 })
+                .unwrap()
+                .len()
         };
         std::hint::black_box(len);
     }

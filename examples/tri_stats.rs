@@ -3,7 +3,10 @@
 use mimic::render::camera::ViewTransform;
 use mimic::render::*;
 fn main() {
-    let size: u32 = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(256);
+    let size: u32 = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(256);
     let (model, posed) = testface::test_head(22, 20);
     let (lo, hi) = model.bounds();
     let view = ViewTransform::new(&Camera::default(), Framing::from_bounds(lo, hi), size, size);
@@ -19,5 +22,8 @@ fn main() {
         px += (area2.abs() / 2.0).round() as usize;
         empty += (area2.abs() < 2.0) as usize;
     }
-    println!("{} tris, {front} front, {rows} rows, ~{px} px, {empty} under 1 px", model.triangles.len());
+    println!(
+        "{} tris, {front} front, {rows} rows, ~{px} px, {empty} under 1 px",
+        model.triangles.len()
+    );
 }

@@ -34,7 +34,9 @@ fn psnr(a: &[u8], b: &[u8]) -> f64 {
 fn face_frame(side: u32) -> Vec<u8> {
     let (model, posed) = testface::test_head(22, 20);
     let mut r = Renderer::new(side, side);
-    r.render(&model, &posed, &RenderOptions::default()).rgba.clone()
+    r.render(&model, &posed, &RenderOptions::default())
+        .rgba
+        .clone()
 }
 
 #[test]
@@ -61,7 +63,12 @@ fn a_rendered_face_decodes_close_to_the_frame() {
 #[test]
 fn uniform_frames_decode_to_their_colour_at_any_size() {
     for (w, h) in [(1u16, 1u16), (16, 16), (37, 19), (100, 3)] {
-        for colour in [[0u8, 0, 0, 255], [255, 255, 255, 255], [34, 36, 44, 255], [250, 10, 128, 255]] {
+        for colour in [
+            [0u8, 0, 0, 255],
+            [255, 255, 255, 255],
+            [34, 36, 44, 255],
+            [250, 10, 128, 255],
+        ] {
             let rgba = colour.repeat(w as usize * h as usize);
             let back = decode(&encode(&rgba, w, h, 80));
             assert_eq!(back.dimensions(), (w as u32, h as u32));
@@ -96,7 +103,10 @@ fn uniform_blocks_beside_detailed_ones_keep_both() {
     for y in 0..h {
         for x in 0..14 {
             let p = back.get_pixel(x as u32, y as u32);
-            assert!((p[0] as i32 - 34).abs() <= 2 && (p[2] as i32 - 44).abs() <= 2, "{x},{y} {p:?}");
+            assert!(
+                (p[0] as i32 - 34).abs() <= 2 && (p[2] as i32 - 44).abs() <= 2,
+                "{x},{y} {p:?}"
+            );
         }
     }
 }

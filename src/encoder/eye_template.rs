@@ -131,40 +131,39 @@ pub fn fit_lids(valley: &Plane, edges: &Plane, pupil: [f32; 2], r: f32, theta: f
         let xe = at(pupil, t, si as f32 * 0.25 * r);
         for bi in 0..9 {
             let b = r * (1.7 + 0.2 * bi as f32);
-            for ai in 0..6 {
-                let a = r * (0.5 + 0.16 * ai as f32);
-                // Upper parabola: x2 = −a (1 − x1²/b²) (up is −e2).
+            // Mean lid response along the parabola x2 = h (1 − x1²/b²) (up is
+            // −e2), skipping samples on the iris rim.
+            let along = |h: f32| {
                 let n = 24;
-                let mut up = 0.0;
+                let mut sum = 0.0;
                 for k in 0..=n {
                     let x1 = -b + 2.0 * b * k as f32 / n as f32;
-                    let q = at(xe, x1, -a * (1.0 - x1 * x1 / (b * b)));
+                    let q = at(xe, x1, h * (1.0 - x1 * x1 / (b * b)));
                     if !outside_iris(q) {
                         continue;
                     }
-                    up += valley.sample(q[0], q[1]) / valley_norm
+                    sum += valley.sample(q[0], q[1]) / valley_norm
                         + 0.5 * edges.sample(q[0], q[1]) / edge_norm;
                 }
-                up /= (n + 1) as f32;
-                for ci in 0..5 {
-                    let c = r * (0.3 + 0.15 * ci as f32);
-                    let mut lo = 0.0;
-                    for k in 0..=n {
-                        let x1 = -b + 2.0 * b * k as f32 / n as f32;
-                        let q = at(xe, x1, c * (1.0 - x1 * x1 / (b * b)));
-                        if !outside_iris(q) {
-                            continue;
-                        }
-                        lo += valley.sample(q[0], q[1]) / valley_norm
-                            + 0.5 * edges.sample(q[0], q[1]) / edge_norm;
-                    }
-                    lo /= (n + 1) as f32;
-                    let internal = 0.3 * ((b / r - 2.6) / 0.8).powi(2) + 0.3 * (t / r).powi(2);
-                    let e = -(up + 0.6 * lo) + 0.15 * internal;
-                    if e < best.0 {
-                        best = (e, [t, b, a, c], xe);
-                    }
-                }
+                sum / (n + 1) as f32
+            };
+            // The energy is separable in the lid heights: the best upper (a)
+            // and lower (c) parabolas are found independently.
+            let best_of = |heights: &mut dyn Iterator<Item = f32>| {
+                heights
+                    .map(|h| (h, along(h)))
+                    .fold(
+                        (0.0f32, f32::MIN),
+                        |acc, x| if x.1 > acc.1 { x } else { acc },
+                    )
+            };
+            let (a, up) = best_of(&mut (0..6).map(|ai| r * (0.5 + 0.16 * ai as f32)).map(|a| -a));
+            let (c, lo) = best_of(&mut (0..5).map(|ci| r * (0.3 + 0.15 * ci as f32)));
+            let a = -a;
+            let internal = 0.3 * ((b / r - 2.6) / 0.8).powi(2) + 0.3 * (t / r).powi(2);
+            let e = -(up + 0.6 * lo) + 0.15 * internal;
+            if e < best.0 {
+                best = (e, [t, b, a, c], xe);
             }
         }
     }

@@ -8,7 +8,9 @@
 
 use super::light::{Lighting, Material};
 use super::raster::{self, screen_area2, Target};
-use super::spans::{AffineGreySpan, AffineTexturedSpan, DepthSpan, FlatSpan, GouraudSpan, TexturedSpan};
+use super::spans::{
+    AffineGreySpan, AffineTexturedSpan, DepthSpan, FlatSpan, GouraudSpan, TexturedSpan,
+};
 use super::texture::Texture;
 use super::ScreenVertex;
 use glam::{Vec2, Vec3};
@@ -132,7 +134,11 @@ pub(super) fn textured(
         let (w_lo, w_hi) = (w[0].min(w[1]).min(w[2]), w[0].max(w[1]).max(w[2]));
         let extent = texel
             .iter()
-            .flat_map(|t| texel.iter().map(move |s| (t[0] - s[0]).abs().max((t[1] - s[1]).abs())))
+            .flat_map(|t| {
+                texel
+                    .iter()
+                    .map(move |s| (t[0] - s[0]).abs().max((t[1] - s[1]).abs()))
+            })
             .fold(0.0f32, f32::max);
         let grey = [a, b, c].iter().all(|v| {
             let l = light(v);
@@ -140,9 +146,8 @@ pub(super) fn textured(
         });
         let affine = extent * (w_hi - w_lo) <= 4.0 * AFFINE_TEXEL_ERROR * w_lo;
         if affine && grey {
-            let attr = [(a, 0), (b, 1), (c, 2)].map(|(v, k)| {
-                [v.q, texel[k][0], texel[k][1], light(v)[0]]
-            });
+            let attr =
+                [(a, 0), (b, 1), (c, 2)].map(|(v, k)| [v.q, texel[k][0], texel[k][1], light(v)[0]]);
             raster::triangle_fixed(t, p, attr, &AffineGreySpan(level));
         } else if affine {
             let attr = [(a, 0), (b, 1), (c, 2)].map(|(v, k)| {
@@ -154,7 +159,15 @@ pub(super) fn textured(
             let attr = [(a, 0), (b, 1), (c, 2)].map(|(v, k)| {
                 let l = light(v);
                 let uv = uv[k];
-                [v.q, uv.x * v.w_inv, uv.y * v.w_inv, v.w_inv, l[0], l[1], l[2]]
+                [
+                    v.q,
+                    uv.x * v.w_inv,
+                    uv.y * v.w_inv,
+                    v.w_inv,
+                    l[0],
+                    l[1],
+                    l[2],
+                ]
             });
             raster::triangle(t, p, attr, &TexturedSpan(level));
         }

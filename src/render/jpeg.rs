@@ -371,7 +371,11 @@ impl Mcu<'_> {
 
     fn rgb(&self, x: usize, y: usize) -> (f32, f32, f32) {
         let p = self.pixel(x, y) as i32;
-        ((p & 0xff) as f32, (p >> 8 & 0xff) as f32, (p >> 16 & 0xff) as f32)
+        (
+            (p & 0xff) as f32,
+            (p >> 8 & 0xff) as f32,
+            (p >> 16 & 0xff) as f32,
+        )
     }
 }
 
@@ -407,7 +411,11 @@ fn encode_mcu(
         for (o, p) in out.iter_mut().zip(mcu.row(y).chunks_exact(4)) {
             // As i32, so that the conversions to f32 vectorise.
             let p = u32::from_le_bytes([p[0], p[1], p[2], p[3]]) as i32;
-            let (r, g, b) = ((p & 0xff) as f32, (p >> 8 & 0xff) as f32, (p >> 16 & 0xff) as f32);
+            let (r, g, b) = (
+                (p & 0xff) as f32,
+                (p >> 8 & 0xff) as f32,
+                (p >> 16 & 0xff) as f32,
+            );
             *o = 0.299 * r + 0.587 * g + 0.114 * b - 128.0;
         }
     }
@@ -429,7 +437,12 @@ fn encode_mcu(
             u32::from_le_bytes([row[i], row[i + 1], row[i + 2], row[i + 3]]) as i32
         };
         for x in 0..8 {
-            let q = [px(top, 8 * x), px(top, 8 * x + 4), px(bottom, 8 * x), px(bottom, 8 * x + 4)];
+            let q = [
+                px(top, 8 * x),
+                px(top, 8 * x + 4),
+                px(bottom, 8 * x),
+                px(bottom, 8 * x + 4),
+            ];
             // Red and blue summed in 16-bit lanes, green alone.
             let rb: i32 = q.iter().map(|p| p & 0x00ff_00ff).sum();
             let g: i32 = q.iter().map(|p| p >> 8 & 0xff).sum();
@@ -446,7 +459,9 @@ fn encode_mcu(
 fn write_headers(out: &mut Vec<u8>, t: &Tables, width: u16, height: u16) {
     out.extend_from_slice(&[0xff, 0xd8]);
     // JFIF 1.01, no units, 1:1 aspect, no thumbnail.
-    out.extend_from_slice(&[0xff, 0xe0, 0, 16, b'J', b'F', b'I', b'F', 0, 1, 1, 0, 0, 1, 0, 1]);
+    out.extend_from_slice(&[
+        0xff, 0xe0, 0, 16, b'J', b'F', b'I', b'F', 0, 1, 1, 0, 0, 1, 0, 1,
+    ]);
     out.extend_from_slice(&[0, 0]);
     out.extend_from_slice(&[0xff, 0xdb, 0, 132]);
     for (id, table) in t.quant.iter().enumerate() {

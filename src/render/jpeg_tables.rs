@@ -44,7 +44,8 @@ const CHROMA_QUANT: [u8; 64] = [
 pub(crate) fn quant_tables(quality: u8) -> [[u8; 64]; 2] {
     let q = quality.clamp(1, 100) as u32;
     let scale = if q < 50 { 5000 / q } else { 200 - 2 * q };
-    [LUMA_QUANT, CHROMA_QUANT].map(|base| base.map(|b| ((b as u32 * scale + 50) / 100).clamp(1, 255) as u8))
+    [LUMA_QUANT, CHROMA_QUANT]
+        .map(|base| base.map(|b| ((b as u32 * scale + 50) / 100).clamp(1, 255) as u8))
 }
 
 /// A Huffman table as stored in a DHT segment: the number of codes of each

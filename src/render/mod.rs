@@ -360,11 +360,18 @@ impl Renderer {
         let verts = &self.verts;
         let (tris, cull) = (&model.triangles[..], opts.cull_back_faces);
         match opts.mode {
-            RenderMode::Wireframe if opts.hidden_lines => fill::depth(&mut target, tris, verts, cull),
-            RenderMode::Wireframe => {}
-            RenderMode::Flat => {
-                fill::flat(&mut target, tris, verts, cull, &opts.lighting, &opts.material)
+            RenderMode::Wireframe if opts.hidden_lines => {
+                fill::depth(&mut target, tris, verts, cull)
             }
+            RenderMode::Wireframe => {}
+            RenderMode::Flat => fill::flat(
+                &mut target,
+                tris,
+                verts,
+                cull,
+                &opts.lighting,
+                &opts.material,
+            ),
             RenderMode::Gouraud => fill::gouraud(&mut target, tris, verts, cull),
             RenderMode::Textured => {
                 let fallback;

@@ -512,7 +512,10 @@ mod tests {
         let rgba = gouraud(64, 64, p, attr);
         for (x, y) in [(0usize, 0usize), (10, 5), (31, 20), (50, 3), (2, 60)] {
             let px = &rgba[(y * 64 + x) * 4..][..4];
-            let (er, eg) = (255.0 * (x as f32 + 0.5) / 64.0, 255.0 * (y as f32 + 0.5) / 64.0);
+            let (er, eg) = (
+                255.0 * (x as f32 + 0.5) / 64.0,
+                255.0 * (y as f32 + 0.5) / 64.0,
+            );
             assert!((px[0] as f32 - er).abs() <= 1.0, "red at {x},{y}: {px:?}");
             assert!((px[1] as f32 - eg).abs() <= 1.0, "green at {x},{y}: {px:?}");
             assert_eq!((px[2], px[3]), (100, 255));
@@ -525,7 +528,11 @@ mod tests {
         // fraction of a pixel: drawn (or not) without channels wrapping.
         for k in 0..200 {
             let f = k as f32 * 0.013;
-            let p = [[1.0 + f, 0.3], [30.0, 17.0 + f * 0.01], [1.0 + f + 1e-3, 0.31 + f]];
+            let p = [
+                [1.0 + f, 0.3],
+                [30.0, 17.0 + f * 0.01],
+                [1.0 + f + 1e-3, 0.31 + f],
+            ];
             let attr = [
                 [10.0, 0.5, 255.5, 0.5],
                 [2e7, 255.5, 0.5, 0.5],
@@ -541,4 +548,3 @@ mod tests {
         }
     }
 }
-

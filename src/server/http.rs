@@ -368,15 +368,13 @@ pub fn state_from_query(model: &FaceModel, q: &PoseQuery) -> ApiResult<FaceState
         ..FaceState::default()
     };
     if let Some(name) = &q.expression {
-        let e = model
-            .expression(name)
-            .ok_or_else(|| {
-                let known: Vec<&str> = model.expressions.iter().map(|e| e.name.as_str()).collect();
-                Problem::bad_request(format!(
-                    "unknown expression {name:?}; this model has: {}",
-                    known.join(", ")
-                ))
-            })?;
+        let e = model.expression(name).ok_or_else(|| {
+            let known: Vec<&str> = model.expressions.iter().map(|e| e.name.as_str()).collect();
+            Problem::bad_request(format!(
+                "unknown expression {name:?}; this model has: {}",
+                known.join(", ")
+            ))
+        })?;
         s.contractions.clone_from(&e.contractions);
         s.jaw = e.jaw;
     }
