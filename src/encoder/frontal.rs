@@ -2,13 +2,16 @@
 //! region inside the head silhouette; its column sums give the symmetry axis and
 //! sides. The eyes are the best symmetric pair of dark compact blobs (a
 //! centre-surround filter at iris scale) in the upper face, refined by the iris
-//! circle of the eye template; the eye line then fixes a face frame (unit =
-//! pupil distance) in which integral projections find the nostril row, the lip
-//! line and the chin edge, the lip colour (Cr) finds the lip borders, the lid
-//! parabolas the eye corners and lids, and dark-band projections the brows.
-//! Hairline, head top and face sides come from the skin and head masks. Points
-//! that cannot be measured (cheeks, cheekbones, ears under hair) are placed by
-//! proportion with a low confidence. Works in working pixels.
+//! circle of the eye template (with white of the eye on both sides); the eye
+//! line then fixes a face frame (unit = pupil distance) in which the steps
+//! measure: the nose here (nostril row, wings, base), the eyes in
+//! [`super::frontal_eyes`] (lid parabolas, lower-lid profile), the brows in
+//! [`super::frontal_brows`] (ridge tracking), the mouth in
+//! [`super::frontal_mouth`] (projections and lip colour), and chin, jaw,
+//! cheeks, hairline, head top and ears in [`super::frontal_lower`] (projections
+//! and the skin and head masks). Points that cannot be measured (cheeks,
+//! cheekbones, ears under hair) are placed by proportion with a low confidence.
+//! Works in working pixels.
 
 use std::collections::BTreeMap;
 
