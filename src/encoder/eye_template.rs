@@ -23,8 +23,11 @@ pub struct EyeFit {
     pub quality: f32,
 }
 
+/// A list of pixel offsets from a centre.
+type Offsets = Vec<(isize, isize)>;
+
 /// Pixel offsets whose distance from the centre lies in [r0, r1].
-fn annulus(r0: f32, r1: f32) -> Vec<(isize, isize)> {
+fn annulus(r0: f32, r1: f32) -> Offsets {
     let rr = r1.ceil() as isize;
     let mut v = Vec::new();
     for dy in -rr..=rr {
@@ -54,7 +57,7 @@ const SCLERA_WEIGHT: f32 = 0.3;
 /// Refines a pupil estimate: the circle (centre within ±`search` px, radius in
 /// 0.75–1.2 × `r_guess`) whose inside is darkest relative to the ring around it.
 pub fn fit_iris(gray: &Plane, guess: [f32; 2], r_guess: f32, search: f32) -> ([f32; 2], f32, f32) {
-    let radii: Vec<(f32, Vec<(isize, isize)>, Vec<(isize, isize)>)> = (0..4)
+    let radii: Vec<(f32, Offsets, Offsets)> = (0..4)
         .map(|k| {
             let r = r_guess * (0.75 + 0.15 * k as f32);
             (r, annulus(0.0, r), annulus(r * 1.15, r * 1.6))
@@ -121,45 +124,46 @@ pub fn fit_lids(valley: &Plane, edges: &Plane, pupil: [f32; 2], r: f32, theta: f
     let outside_iris =
         |q: [f32; 2]| ((q[0] - pupil[0]).powi(2) + (q[1] - pupil[1]).powi(2)).sqrt() > 1.35 * r;
     let mut best = (f32::MAX, [0.0f32; 4], pupil);
-    for ti in -3..=3 {
+    for (ti, si) in (-3..=3).flat_map(|t| (0..3).map(move |s| (t, s))) {
         let t = ti as f32 * 0.2 * r;
-        let xe = at(pupil, t, 0.0);
+        // The eye's corner line may sit below the pupil centre (the upper lid
+        // covers more of the iris than the lower one).
+        let xe = at(pupil, t, si as f32 * 0.25 * r);
         for bi in 0..9 {
             let b = r * (1.7 + 0.2 * bi as f32);
-            for ai in 0..6 {
-                let a = r * (0.5 + 0.16 * ai as f32);
-                // Upper parabola: x2 = −a (1 − x1²/b²) (up is −e2).
+            // Mean lid response along the parabola x2 = h (1 − x1²/b²) (up is
+            // −e2), skipping samples on the iris rim.
+            let along = |h: f32| {
                 let n = 24;
-                let mut up = 0.0;
+                let mut sum = 0.0;
                 for k in 0..=n {
                     let x1 = -b + 2.0 * b * k as f32 / n as f32;
-                    let q = at(xe, x1, -a * (1.0 - x1 * x1 / (b * b)));
+                    let q = at(xe, x1, h * (1.0 - x1 * x1 / (b * b)));
                     if !outside_iris(q) {
                         continue;
                     }
-                    up += valley.sample(q[0], q[1]) / valley_norm
+                    sum += valley.sample(q[0], q[1]) / valley_norm
                         + 0.5 * edges.sample(q[0], q[1]) / edge_norm;
                 }
-                up /= (n + 1) as f32;
-                for ci in 0..5 {
-                    let c = r * (0.3 + 0.15 * ci as f32);
-                    let mut lo = 0.0;
-                    for k in 0..=n {
-                        let x1 = -b + 2.0 * b * k as f32 / n as f32;
-                        let q = at(xe, x1, c * (1.0 - x1 * x1 / (b * b)));
-                        if !outside_iris(q) {
-                            continue;
-                        }
-                        lo += valley.sample(q[0], q[1]) / valley_norm
-                            + 0.5 * edges.sample(q[0], q[1]) / edge_norm;
-                    }
-                    lo /= (n + 1) as f32;
-                    let internal = 0.3 * ((b / r - 2.6) / 0.8).powi(2) + 0.3 * (t / r).powi(2);
-                    let e = -(up + 0.6 * lo) + 0.15 * internal;
-                    if e < best.0 {
-                        best = (e, [t, b, a, c], xe);
-                    }
-                }
+                sum / (n + 1) as f32
+            };
+            // The energy is separable in the lid heights: the best upper (a)
+            // and lower (c) parabolas are found independently.
+            let best_of = |heights: &mut dyn Iterator<Item = f32>| {
+                heights
+                    .map(|h| (h, along(h)))
+                    .fold(
+                        (0.0f32, f32::MIN),
+                        |acc, x| if x.1 > acc.1 { x } else { acc },
+                    )
+            };
+            let (a, up) = best_of(&mut (0..6).map(|ai| r * (0.5 + 0.16 * ai as f32)).map(|a| -a));
+            let (c, lo) = best_of(&mut (0..5).map(|ci| r * (0.3 + 0.15 * ci as f32)));
+            let a = -a;
+            let internal = 0.3 * ((b / r - 2.6) / 0.8).powi(2) + 0.3 * (t / r).powi(2);
+            let e = -(up + 0.6 * lo) + 0.15 * internal;
+            if e < best.0 {
+                best = (e, [t, b, a, c], xe);
             }
         }
     }
