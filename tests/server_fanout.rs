@@ -1,5 +1,6 @@
 //! Latest-frame-wins fan-out over loopback: a receiver that stops reading
-//! drops frames (counted) while a normal receiver in the same room keeps up.
+//! drops frames (counted) while a normal receiver in the same room keeps up,
+//! and a receiver the server closes sees its TCP connection end.
 
 mod server_util;
 
@@ -8,11 +9,8 @@ use server_util::*;
 use std::io::{Read, Write};
 use std::time::{Duration, Instant};
 
-/// A receiver on a raw socket with a tiny receive buffer that never reads after hello.
-fn stuck_receiver(addr: std::net::SocketAddr, room: &str) -> socket2::Socket {
-    let sock = socket2::Socket::new(socket2::Domain::IPV4, socket2::Type::STREAM, None).unwrap();
-    sock.set_recv_buffer_size(2048).unwrap();
-    sock.connect(&addr.into()).unwrap();
+/// Upgrades a raw socket to `/v1/stream` and sends a receiver hello for `room`.
+fn raw_receiver(sock: &socket2::Socket, room: &str) {
     let mut s: std::net::TcpStream = sock.try_clone().unwrap().into();
     let req = "GET /v1/stream HTTP/1.1\r\nHost: t\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n";
     s.write_all(req.as_bytes()).unwrap();
@@ -33,9 +31,16 @@ fn stuck_receiver(addr: std::net::SocketAddr, room: &str) -> socket2::Socket {
         "",
         Some(Output::Vertices { delta: false }),
     ));
-    let mut frame = vec![0x82, 0x80 | msg.len() as u8, 0, 0, 0, 0];
-    frame.extend_from_slice(&msg);
+    let frame = wsframe::client_frame(wsframe::Opcode::Binary, true, &msg, [0; 4]);
     s.write_all(&frame).unwrap();
+}
+
+/// A receiver on a raw socket with a tiny receive buffer that never reads after hello.
+fn stuck_receiver(addr: std::net::SocketAddr, room: &str) -> socket2::Socket {
+    let sock = socket2::Socket::new(socket2::Domain::IPV4, socket2::Type::STREAM, None).unwrap();
+    sock.set_recv_buffer_size(2048).unwrap();
+    sock.connect(&addr.into()).unwrap();
+    raw_receiver(&sock, room);
     sock
 }
 
@@ -116,5 +121,61 @@ async fn a_stuck_receiver_drops_frames_and_costs_the_others_nothing() {
         "stuck receivers dropped only {dropped} frames"
     );
     drop(stuck);
+    server.shutdown().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_receiver_the_server_closes_sees_its_tcp_connection_end() {
+    // The fan-out writes through a second descriptor of each receiver's
+    // socket; closing a receiver must still end the TCP connection.
+    let server = TestServer::start(config("eof")).await;
+    let mut tx = join(server.addr, Role::Sender, "eof", "builtin", None).await;
+    assert!(matches!(
+        recv_msg(&mut tx).await.unwrap(),
+        ServerMessage::Welcome(_)
+    ));
+    let addr = server.addr;
+    let receiver = tokio::task::spawn_blocking(move || {
+        let sock =
+            socket2::Socket::new(socket2::Domain::IPV4, socket2::Type::STREAM, None).unwrap();
+        sock.connect(&addr.into()).unwrap();
+        raw_receiver(&sock, "eof");
+        let mut s: std::net::TcpStream = sock.into();
+        s.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+        // Let some frames flow, then break the protocol: a binary message
+        // that is not a client message.
+        std::thread::sleep(Duration::from_millis(300));
+        let junk = wsframe::client_frame(wsframe::Opcode::Binary, true, &[0xff; 9], [7; 4]);
+        s.write_all(&junk).unwrap();
+        let mut all = Vec::new();
+        let mut buf = [0u8; 65536];
+        let started = Instant::now();
+        loop {
+            match s.read(&mut buf) {
+                Ok(0) => break (all, true),
+                Ok(n) => all.extend_from_slice(&buf[..n]),
+                Err(_) => break (all, false),
+            }
+            if started.elapsed() > Duration::from_secs(5) {
+                break (all, false);
+            }
+        }
+    });
+    // Frames flow to the receiver while it is in the room.
+    for seq in 1..=100u32 {
+        send(&mut tx, &muscles_frame(seq, (seq % 20) as f32 / 10.0, 0.5)).await;
+        tokio::time::sleep(Duration::from_millis(5)).await;
+    }
+    let (bytes, eof) = receiver.await.unwrap();
+    // Unmasked binary frames (vertices) came first, then a close frame.
+    assert!(
+        bytes.first() == Some(&0x82),
+        "no frame reached the receiver"
+    );
+    assert!(
+        bytes.windows(2).any(|w| w[0] == 0x88),
+        "the server sent no close frame"
+    );
+    assert!(eof, "the TCP connection did not end after the close frame");
     server.shutdown().await;
 }
