@@ -366,15 +366,6 @@ fn follow_mouth_line(blur: &Plane, start: [f32; 2], l: f32) -> ([f32; 2], f32) {
 /// Snaps the outline points onto the silhouette edge with the greedy snake
 /// (§4.2.1) run on the gradient magnitude along the front outline.
 fn refine_with_snake(out: &mut Found, gray: &Plane, o: &Outline) {
-    let ids = [
-        f(9, 12),
-        f(9, 3),
-        f(9, 15),
-        f(8, 1),
-        f(2, 2),
-        f(8, 2),
-        f(2, 10),
-    ];
     let Some(y0) = out.get(&f(9, 12)).map(|p| p.0[1] as usize) else {
         return;
     };
@@ -390,8 +381,10 @@ fn refine_with_snake(out: &mut Found, gray: &Plane, o: &Outline) {
         .collect();
     let (_, _, mag) = super::raster::sobel(gray);
     let fitted = snake::greedy(&pts, &mag, &snake::SnakeParams::thesis(), false);
-    for id in ids {
-        if let Some((p, _)) = out.get_mut(&id) {
+    // The outline points between 9.12 and 2.10, where the snake runs (the
+    // hairline 11.1 lies above that stretch).
+    for id in ON_OUTLINE.iter().filter(|id| **id != f(11, 1)) {
+        if let Some((p, _)) = out.get_mut(id) {
             // Move each point horizontally to the fitted contour at its row.
             if let Some(q) = fitted
                 .iter()
