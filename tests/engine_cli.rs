@@ -112,65 +112,28 @@ fn pose_builtin_expression_jaw_and_head() {
 #[test]
 fn pose_rejects_bad_input_with_clear_errors() {
     let out = tmp("bad.json");
-    let o = mimic(&[
-        "pose",
-        "--model",
-        "builtin",
-        "--expression",
-        "glee",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    // `mimic pose --model MODEL ARGS… --out bad.json`
+    let pose = |model: &str, args: &[&str]| {
+        let mut all = vec!["pose", "--model", model];
+        all.extend_from_slice(args);
+        all.extend_from_slice(&["--out", out.to_str().unwrap()]);
+        mimic(&all)
+    };
+    let o = pose("builtin", &["--expression", "glee"]);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("happiness"));
     let json = tmp("too_many.json");
     std::fs::write(&json, format!("{:?}", vec![0.5f32; 40])).unwrap();
-    let o = mimic(&[
-        "pose",
-        "--model",
-        "builtin",
-        "--muscles-json",
-        json.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = pose("builtin", &["--muscles-json", json.to_str().unwrap()]);
     assert!(!o.status.success());
     std::fs::write(&json, "[0.5,\n oops]").unwrap();
-    let o = mimic(&[
-        "pose",
-        "--model",
-        "builtin",
-        "--muscles-json",
-        json.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = pose("builtin", &["--muscles-json", json.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("line 2"));
-    let o = mimic(&[
-        "pose",
-        "--model",
-        "builtin:9k",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = pose("builtin:9k", &[]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("level of detail"));
-    let o = mimic(&[
-        "pose",
-        "--model",
-        "builtin",
-        "--head",
-        "1",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = pose("builtin", &["--head", "1"]);
     assert!(!o.status.success());
-    let o = mimic(&[
-        "pose",
-        "--model",
-        "nonsense",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = pose("nonsense", &[]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("waters:DIR"));
 }
 
