@@ -8,13 +8,13 @@
 use super::assets;
 use super::export;
 use super::models::{ModelLookupError, ModelMeta, ServedModel, BUILTIN};
-use super::problem::{Problem, ProblemQuery};
+use super::problem::Problem;
 use super::{stream, AppState};
 use crate::face::FaceModel;
 use crate::pose::{FaceState, Poser};
 use crate::store::{ModelId, META_KEY};
 use axum::body::{Body, Bytes};
-use axum::extract::{ConnectInfo, Path, Request, State};
+use axum::extract::{ConnectInfo, Path, Query, Request, State};
 use axum::http::{header, HeaderValue, StatusCode, Uri};
 use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
@@ -73,8 +73,8 @@ async fn count_requests(State(state): State<Arc<AppState>>, req: Request, next: 
     resp
 }
 
-/// Rewrites error replies that axum makes itself (a malformed path, 405
-/// Method Not Allowed, …) as problem documents, keeping their status and
+/// Rewrites error replies that axum makes itself (a malformed query or path,
+/// 405 Method Not Allowed, …) as problem documents, keeping their status and
 /// headers (`Allow`, `Retry-After`) and their text as the detail.
 async fn errors_as_problems(req: Request, next: Next) -> Response {
     let method = req.method().clone();
@@ -477,7 +477,7 @@ async fn posed_mesh(
 async fn mesh_json(
     State(state): State<Arc<AppState>>,
     Path(id): Path<String>,
-    ProblemQuery(q): ProblemQuery<PoseQuery>,
+    Query(q): Query<PoseQuery>,
 ) -> ApiResult<Response> {
     let (m, posed) = posed_mesh(&state, &id, q).await?;
     Ok(Json(json!({
@@ -503,7 +503,7 @@ fn with_type(body: impl IntoResponse, ctype: &'static str) -> Response {
 async fn mesh_obj(
     State(state): State<Arc<AppState>>,
     Path(id): Path<String>,
-    ProblemQuery(q): ProblemQuery<PoseQuery>,
+    Query(q): Query<PoseQuery>,
 ) -> ApiResult<Response> {
     let (m, posed) = posed_mesh(&state, &id, q).await?;
     Ok(with_type(
@@ -515,7 +515,7 @@ async fn mesh_obj(
 async fn mesh_glb(
     State(state): State<Arc<AppState>>,
     Path(id): Path<String>,
-    ProblemQuery(q): ProblemQuery<PoseQuery>,
+    Query(q): Query<PoseQuery>,
 ) -> ApiResult<Response> {
     let (m, posed) = posed_mesh(&state, &id, q).await?;
     let bytes = export::glb(
@@ -541,7 +541,7 @@ async fn texture(
 async fn render(
     State(state): State<Arc<AppState>>,
     Path(id): Path<String>,
-    ProblemQuery(q): ProblemQuery<PoseQuery>,
+    Query(q): Query<PoseQuery>,
 ) -> ApiResult<Response> {
     use crate::render::{FrameEncoder, ImageFormat, RenderMode, Renderer};
     let (w, h) = (q.width.unwrap_or(512), q.height.unwrap_or(512));

@@ -84,26 +84,3 @@ impl IntoResponse for Problem {
         resp
     }
 }
-
-/// Axum's `Query` extractor whose rejection (a malformed query string) is a
-/// problem document instead of axum's plain-text reply.
-#[derive(Debug, Clone)]
-pub struct ProblemQuery<T>(pub T);
-
-impl<T, S> axum::extract::FromRequestParts<S> for ProblemQuery<T>
-where
-    T: serde::de::DeserializeOwned,
-    S: Send + Sync,
-{
-    type Rejection = Problem;
-
-    async fn from_request_parts(
-        parts: &mut axum::http::request::Parts,
-        state: &S,
-    ) -> Result<Self, Problem> {
-        axum::extract::Query::<T>::from_request_parts(parts, state)
-            .await
-            .map(|axum::extract::Query(v)| ProblemQuery(v))
-            .map_err(|e| Problem::bad_request(e.body_text()))
-    }
-}
