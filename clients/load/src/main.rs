@@ -73,10 +73,6 @@ pub struct Args {
     /// Empty polls yield the core, so spinning never delays the server.
     #[arg(long, default_value_t = 200)]
     pub spin_us: u64,
-    /// Ask the kernel to delay ACKs after each read (TCP_QUICKACK off) instead
-    /// of acknowledging every frame at once.
-    #[arg(long)]
-    pub delayed_ack: bool,
     /// Payload bytes per frame for `--protocol anchor`.
     #[arg(long, default_value_t = 3000)]
     pub size: usize,
@@ -227,9 +223,6 @@ fn receiver_thread(
                                 }
                             }
                         });
-                        if args.delayed_ack {
-                            let _ = socket2::SockRef::from(&*sock).set_tcp_quickack(false);
-                        }
                         // A short read drained the socket (epoll(7), stream
                         // sockets): the next byte raises a new edge.
                         if n < buf.len() {
