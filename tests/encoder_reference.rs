@@ -4,7 +4,8 @@
 //! a missing point counts 1.0, `hidden` and `uncertain` points are not in the NME.
 //! Prints per-point and per-view NME (run with `--nocapture`). With
 //! `MIMIC_ENCODER_OVERLAYS=DIR` it also writes overlays (found points and, in
-//! yellow, the truth) for looking at.
+//! yellow, the truth) for looking at; with `MIMIC_ENCODER_DUMP=DIR` it writes
+//! each person's found points as JSON.
 
 mod common;
 
@@ -133,6 +134,16 @@ fn london_set_normalised_mean_error() {
             }
         }
         println!("{line}");
+        if let (Some(dump), Ok(e)) = (std::env::var_os("MIMIC_ENCODER_DUMP"), &enc) {
+            // Raw predictions of both views, for analysing errors offline.
+            std::fs::create_dir_all(&dump).unwrap();
+            let json = serde_json::json!({"front": e.front, "profile": e.profile});
+            std::fs::write(
+                Path::new(&dump).join(format!("{person}.json")),
+                serde_json::to_vec_pretty(&json).unwrap(),
+            )
+            .unwrap();
+        }
         if let (Some(dir_out), Ok(e)) = (&overlays, &enc) {
             std::fs::create_dir_all(dir_out).unwrap();
             for (view, bytes, pts, truth) in [

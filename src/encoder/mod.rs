@@ -25,6 +25,7 @@ mod frontal_mouth;
 pub mod intake;
 pub mod params;
 pub mod profile;
+mod profile_ear;
 mod profile_outline;
 pub mod raster;
 pub mod segment;

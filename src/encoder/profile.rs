@@ -14,6 +14,7 @@ use std::collections::BTreeMap;
 
 use mimic_proto::FeatureId;
 
+use super::profile_ear;
 use super::profile_outline::{deepest_under_hull, farthest_from_chord, polyline};
 pub use super::profile_outline::{snap_to_outline, Outline, ON_OUTLINE};
 use super::raster::Plane;
@@ -281,15 +282,10 @@ pub fn locate(gray: &Plane, fg: &Mask, skin: &Mask, refine: bool) -> Result<Foun
     let (corner, corner_conf) = follow_mouth_line(&blur, mouth, l);
     out.insert(f(8, 4), (corner, corner_conf));
 
-    // Ear and jaw corner: by proportion from the bridge (low confidence).
-    out.insert(
-        f(10, 2),
-        ([bridge[0] - 1.1 * l, bridge[1] - 0.05 * l], 0.15),
-    );
-    out.insert(
-        f(10, 6),
-        ([bridge[0] - 1.03 * l, bridge[1] + 0.4 * l], 0.15),
-    );
+    // Ear top and lobe by the ear template; the jaw corner by proportion.
+    for (id, p, c) in profile_ear::place(gray, bridge, l) {
+        out.insert(id, (p, c));
+    }
     out.insert(
         f(2, 14),
         ([bridge[0] - 0.95 * l, bridge[1] + 0.7 * l], 0.15),
