@@ -5,10 +5,13 @@
 //! column and then followed column by column (its height may change by at most
 //! a pixel per column, so it cannot jump to hair or to the eye), inward and
 //! outward, until its contrast fades below a fraction of the seed's for a
-//! sustained stretch. The ends of the track are the inner and outer brow ends;
-//! the top (4.3/4.4) is the highest point of the upper brow edge over the
-//! middle of the track. Where the outer tail fades too early (thin or light
-//! brows) its end is placed by proportion with a lower confidence.
+//! sustained stretch (a fifth of the seed's contrast: the README's brow ends
+//! are where the thin tail has all but faded). The tail may fall well below
+//! the seed, and beyond the outer eye corner the skin sample below the ridge
+//! may go down to the eye line. The ends of the track are the inner and outer
+//! brow ends; the top (4.3/4.4) is the highest point of the upper brow edge
+//! over the middle of the track. Where the outer tail fades too early (thin or light brows) its end
+//! is placed by proportion with a lower confidence.
 
 use super::frontal::{f, Ctx, Found, Frame};
 
@@ -42,7 +45,7 @@ fn follow(
     dir: f32,
     len: f32,
     keep: f32,
-    floor: f32,
+    floor: impl Fn(f32) -> f32,
 ) -> (Vec<(f32, f32, f32)>, usize) {
     let px = fr.px();
     let (mut u, mut v) = start;
@@ -51,9 +54,10 @@ fn follow(
     let mut gap = 0.0;
     while (u - start.0).abs() < len {
         u += dir * px;
-        let (nv, s) = step(c, fr, u, v, floor);
-        // A brow rises or falls by well under 0.15 pupil distances along its length.
-        v = nv.clamp(start.1 - 0.15, start.1 + 0.15);
+        let (nv, s) = step(c, fr, u, v, floor(u));
+        // A brow rises by well under 0.15 pupil distances from its seed; its
+        // tail falls by up to about 0.25 (4.3 to 4.5: ≈ 0.23, Farkas 1994 ex–os).
+        v = nv.clamp(start.1 - 0.15, start.1 + 0.25);
         track.push((u, v, s));
         if s >= keep {
             last = track.len() - 1;
@@ -74,7 +78,16 @@ pub(super) fn brows(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], out: &mut F
         let pu = fr.uv(pupil);
         // Outward direction in u: toward the image edge on this side.
         let out_dir = if subject_left { 1.0 } else { -1.0 };
-        let floor = pu[1] - 0.1;
+        // The lower ridge sample stays above the eye; beyond the outer eye
+        // corner (≈ 0.22 pupil distances out from the pupil) there is no eye
+        // below the brow tail, only the temple.
+        let floor = |u: f32| {
+            if (u - pu[0]) * out_dir > 0.25 {
+                pu[1] + 0.1
+            } else {
+                pu[1] - 0.1
+            }
+        };
         // Seed: strongest ridge over the columns near the pupil.
         let mut seed = (pu[0], pu[1] - 0.35, f32::MIN);
         let mut k = -0.1;
@@ -82,7 +95,7 @@ pub(super) fn brows(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], out: &mut F
             let u = pu[0] + out_dir * k;
             let mut v = pu[1] - 0.65;
             while v <= pu[1] - 0.15 {
-                let s = ridge(c, fr, u, v, floor);
+                let s = ridge(c, fr, u, v, floor(u));
                 if s > seed.2 {
                     seed = (u, v, s);
                 }
@@ -90,14 +103,14 @@ pub(super) fn brows(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], out: &mut F
             }
             k += 2.0 * px;
         }
-        let keep = 0.35 * seed.2.max(1.0);
+        let keep = 0.2 * seed.2.max(1.0);
         // Inward stops short of the midline; outward up to 0.75 pupil distances.
         let inward_len = (seed.0.abs() - 0.04).max(0.05);
         let (inner_track, i_in) =
-            follow(c, fr, (seed.0, seed.1), -out_dir, inward_len, keep, floor);
+            follow(c, fr, (seed.0, seed.1), -out_dir, inward_len, keep, &floor);
         let outward_len = 0.75 - (seed.0 - pu[0]) * out_dir;
         let (outer_track, i_out) =
-            follow(c, fr, (seed.0, seed.1), out_dir, outward_len, keep, floor);
+            follow(c, fr, (seed.0, seed.1), out_dir, outward_len, keep, &floor);
         let conf = (seed.2 / 40.0).clamp(0.15, 0.75);
         let inner = inner_track
             .get(i_in)
