@@ -9,8 +9,8 @@
 //! are where the thin tail has all but faded). The tail may fall well below
 //! the seed, and beyond the outer eye corner the skin sample below the ridge
 //! may go down to the eye line. The ends of the track are the inner and outer
-//! brow ends; the top (4.3/4.4) is the highest point of the upper brow edge
-//! over the middle of the track. Where the outer tail fades too early (thin or light brows) its end
+//! brow ends; the top (4.3/4.4) is the upper brow edge just outside the pupil
+//! column. Where the outer tail fades too early (thin or light brows) its end
 //! is placed by proportion with a lower confidence.
 
 use super::frontal::{f, Ctx, Found, Frame};
@@ -129,43 +129,27 @@ pub(super) fn brows(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], out: &mut F
             let u = pu[0] + out_dir * 0.4;
             ((u, outer_end.1 + 0.3 * (u - outer_end.0).abs() * 0.3), 0.2)
         };
-        // Top: the highest point of the upper brow edge (halfway from the ridge
-        // to the skin above) over the middle half of the track.
-        let mut cols: Vec<(f32, f32)> = inner_track
-            [..=i_in.min(inner_track.len().saturating_sub(1))]
+        // Top (4.3/4.4): the README's point is the mean of "top of the brow
+        // above the pupil" and "top of the brow", which sit just outside the
+        // pupil column; its height is the upper brow edge (halfway from the
+        // ridge to the skin above) on the track at that column.
+        let u_top = pu[0] + out_dir * 0.04;
+        let v_ridge = inner_track[..=i_in.min(inner_track.len().saturating_sub(1))]
             .iter()
-            .rev()
             .chain(std::iter::once(&(seed.0, seed.1, seed.2)))
             .chain(outer_track[..=i_out.min(outer_track.len().saturating_sub(1))].iter())
-            .map(|p| (p.0, p.1))
-            .collect();
-        if cols.is_empty() {
-            cols.push((seed.0, seed.1));
+            .min_by(|a, b| (a.0 - u_top).abs().total_cmp(&(b.0 - u_top).abs()))
+            .map_or(seed.1, |p| p.1);
+        let sample = |u: f32, v: f32| {
+            let q = fr.img(u, v);
+            c.blur.sample(q[0], q[1])
+        };
+        let half = 0.5 * (sample(u_top, v_ridge) + sample(u_top, v_ridge - 0.2));
+        let mut v = v_ridge;
+        while v > v_ridge - 0.2 && sample(u_top, v) <= half {
+            v -= px;
         }
-        let (lo, hi) = (cols.len() / 4, (3 * cols.len() / 4).max(cols.len() / 4));
-        let mut top = (seed.0, seed.1);
-        for &(u, v0) in &cols[lo..=hi.min(cols.len() - 1)] {
-            let dark = {
-                let q = fr.img(u, v0);
-                c.blur.sample(q[0], q[1])
-            };
-            let skin = {
-                let q = fr.img(u, v0 - 0.2);
-                c.blur.sample(q[0], q[1])
-            };
-            let half = 0.5 * (dark + skin);
-            let mut v = v0;
-            while v > v0 - 0.2 {
-                let q = fr.img(u, v);
-                if c.blur.sample(q[0], q[1]) > half {
-                    break;
-                }
-                v -= px;
-            }
-            if v < top.1 {
-                top = (u, v);
-            }
-        }
+        let top = (u_top, v);
         let (inner_id, top_id, outer_id) = if subject_left {
             (f(4, 1), f(4, 3), f(4, 5))
         } else {
