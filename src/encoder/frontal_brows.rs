@@ -15,6 +15,13 @@
 
 use super::frontal::{f, Ctx, Found, Frame};
 
+/// Mean brow ends from the pupil (outward u, down v; pupil distances), the
+/// two sides averaged: the inner end is about over the inner eye corner, the
+/// tail a fifth of a pupil distance beyond the outer one and 0.14 above the
+/// eye line. Measured on the London set's templates (12 people).
+const INNER_END: [f32; 2] = [-0.257, -0.25];
+const OUTER_END: [f32; 2] = [0.42, -0.14];
+
 /// Ridge contrast at frame (u, v): the darker of skin above and below, minus the
 /// ridge; `floor` keeps the lower sample above the eye.
 fn ridge(c: &Ctx, fr: &Frame, u: f32, v: f32, floor: f32) -> f32 {
@@ -155,6 +162,14 @@ pub(super) fn brows(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], out: &mut F
         } else {
             (f(4, 2), f(4, 4), f(4, 6))
         };
+        // The brow ends are where the ridge fades, which a tracker finds with
+        // much scatter; each is averaged with equal weight with its mean
+        // position from the pupil (a shape prior, as in a point distribution
+        // model).
+        let prior = |du: f32, dv: f32| (pu[0] + out_dir * du, pu[1] + dv);
+        let blend = |m: (f32, f32), p: (f32, f32)| (0.5 * (m.0 + p.0), 0.5 * (m.1 + p.1));
+        let inner = blend(inner, prior(INNER_END[0], INNER_END[1]));
+        let outer = blend(outer, prior(OUTER_END[0], OUTER_END[1]));
         out.insert(inner_id, (fr.img(inner.0, inner.1), conf));
         out.insert(outer_id, (fr.img(outer.0, outer.1), outer_conf));
         out.insert(top_id, (fr.img(top.0, top.1), conf));
