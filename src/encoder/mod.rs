@@ -26,6 +26,7 @@ pub mod intake;
 pub mod params;
 pub mod profile;
 mod profile_ear;
+mod profile_interior;
 mod profile_outline;
 pub mod raster;
 pub mod segment;

@@ -15,6 +15,9 @@ use std::collections::BTreeMap;
 use mimic_proto::FeatureId;
 
 use super::profile_ear;
+use super::profile_interior::{
+    darkest_near, follow_mouth_line, shrink_to_prior, PRIOR_3_12, PRIOR_3_8, PRIOR_4_6, PRIOR_8_4,
+};
 use super::profile_outline::{deepest_under_hull, farthest_from_chord, polyline};
 pub use super::profile_outline::{snap_to_outline, Outline, ON_OUTLINE};
 use super::raster::Plane;
@@ -269,17 +272,20 @@ pub fn locate(gray: &Plane, fg: &Mask, skin: &Mask, refine: bool) -> Result<Foun
     }
     let eye_front = [front as f32, ey as f32 + 0.02 * l];
     let eye_back = [back as f32, ey as f32];
+    let eye_front = shrink_to_prior(eye_front, PRIOR_3_12, bridge, l);
+    let eye_back = shrink_to_prior(eye_back, PRIOR_3_8, bridge, l);
     out.insert(f(3, 12), (eye_front, eye_conf));
     out.insert(f(3, 8), (eye_back, eye_conf * 0.8));
 
     // 4.6: outer end of the brow, behind and above the eye (by proportion, then
     // moved to the darkest nearby spot).
-    let brow_guess = [bridge[0] - 0.34 * l, bridge[1] - 0.1 * l];
+    let brow_guess = [bridge[0] + PRIOR_4_6[0] * l, bridge[1] + PRIOR_4_6[1] * l];
     let brow = darkest_near(&blur, fg, brow_guess, 0.05 * l);
-    out.insert(f(4, 6), (brow, 0.25));
+    out.insert(f(4, 6), (shrink_to_prior(brow, PRIOR_4_6, bridge, l), 0.25));
 
     // 8.4: follow the dark line between the lips backwards from 2.2.
     let (corner, corner_conf) = follow_mouth_line(&blur, mouth, l);
+    let corner = shrink_to_prior(corner, PRIOR_8_4, bridge, l);
     out.insert(f(8, 4), (corner, corner_conf));
 
     // Ear top and lobe by the ear template; the jaw corner by proportion.
@@ -299,64 +305,6 @@ pub fn locate(gray: &Plane, fg: &Mask, skin: &Mask, refine: bool) -> Result<Foun
         p[1] = p[1].clamp(0.0, (h - 1) as f32);
     }
     Ok(out)
-}
-
-/// Darkest pixel of `plane` within radius `r` of `p` on the head.
-fn darkest_near(plane: &Plane, fg: &Mask, p: [f32; 2], r: f32) -> [f32; 2] {
-    let mut best = (f32::MAX, p);
-    let r = r.max(1.0) as isize;
-    for dy in -r..=r {
-        for dx in -r..=r {
-            let (x, y) = (p[0] as isize + dx, p[1] as isize + dy);
-            if fg.at(x, y) {
-                let v = plane.at(x, y);
-                if v < best.0 {
-                    best = (v, [x as f32, y as f32]);
-                }
-            }
-        }
-    }
-    best.1
-}
-
-/// Walks left from the mouth line point along the darkest row (±1 px per step)
-/// while it stays darker than the lips above and below it.
-fn follow_mouth_line(blur: &Plane, start: [f32; 2], l: f32) -> ([f32; 2], f32) {
-    let mut x = start[0] - 0.03 * l;
-    let mut y = start[1];
-    let max_len = 0.3 * l;
-    let gap = (0.03 * l).max(2.0);
-    let mut steps = 0.0;
-    let mut last_good = [x, y];
-    let mut misses = 0;
-    while steps < max_len && x > 1.0 {
-        x -= 1.0;
-        steps += 1.0;
-        let cands = [y - 1.0, y, y + 1.0];
-        y = cands
-            .into_iter()
-            .min_by(|a, b| blur.sample(x, *a).total_cmp(&blur.sample(x, *b)))
-            .unwrap_or(y);
-        let centre = blur.sample(x, y);
-        let around = 0.5 * (blur.sample(x, y - gap) + blur.sample(x, y + gap));
-        if around - centre > 4.0 {
-            last_good = [x, y];
-            misses = 0;
-        } else {
-            misses += 1;
-            if misses as f32 > 0.03 * l + 2.0 {
-                break;
-            }
-        }
-    }
-    let len = start[0] - last_good[0];
-    let conf = if len > 0.08 * l { 0.55 } else { 0.2 };
-    let p = if len > 0.08 * l {
-        last_good
-    } else {
-        [start[0] - 0.16 * l, start[1]]
-    };
-    (p, conf)
 }
 
 /// Snaps the outline points onto the silhouette edge with the greedy snake
