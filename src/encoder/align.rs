@@ -32,6 +32,14 @@ pub const SHARED: &[FeatureId] = &[
     f(9, 12),
 ];
 
+/// Shared points that take part in the fit but are never copied across: the
+/// frontal nose tip (the tip's highlight, mid-tip) lies above the profile's
+/// front-most point, and the brow's outer end wraps round the temple so the
+/// profile's last visible brow point lies above the frontal end (in the London
+/// truths by about 0.07 and 0.13 pupil distances). A height from one view
+/// would move the other's point away from where that view shows it.
+const NOT_TRANSFERRED: &[FeatureId] = &[f(9, 3), f(4, 6)];
+
 /// Solves the alignment and repairs outliers in place. `fixed` lists, per view,
 /// the points the user set (never moved).
 pub fn align(
@@ -124,7 +132,7 @@ pub fn align(
     let mut repaired = Vec::new();
     for p in &pairs {
         let resid = p.1 - (s * p.2 + t);
-        if resid.abs() <= tol {
+        if resid.abs() <= tol || NOT_TRANSFERRED.contains(&p.0) {
             continue;
         }
         let cf = front.confidence.get(&p.0).copied().unwrap_or(0.0);
