@@ -59,36 +59,40 @@ pub(super) fn mouth(c: &Ctx, fr: &Frame, v15: f32, out: &mut Found) -> f32 {
     vm
 }
 
-/// Follows the dark valley of the lip line outward while it stays darker than
-/// the lips above and below; returns the corners' |u| (image-right, -left).
+/// Follows the dark valley of the lip line outward (the darkest of the rows
+/// ±1 px at each column) and ends the corner where the valley's contrast
+/// against the lips 0.06 pupil distances above and below drops under half of
+/// its contrast near the midline (the commissure is where the lips' dark line
+/// ends; the faint crease beyond it is not the mouth). Returns the corners'
+/// |u| (image-right, -left).
 fn mouth_corners(c: &Ctx, fr: &Frame, vm: f32, conf: f32, out: &mut Found) -> [f32; 2] {
     let px = fr.px();
+    let sample = |u: f32, v: f32| {
+        let q = fr.img(u, v);
+        c.blur.sample(q[0], q[1])
+    };
     let mut corners = [0.0f32; 2];
     for (k, side) in [1.0f32, -1.0].into_iter().enumerate() {
-        let mut u = 0.05;
-        let mut v = vm;
+        let mut track = Vec::new();
+        let (mut u, mut v) = (0.05, vm);
+        while u < 0.75 {
+            u += px;
+            v = [v - px, v, v + px]
+                .into_iter()
+                .min_by(|a, b| sample(side * u, *a).total_cmp(&sample(side * u, *b)))
+                .unwrap_or(v);
+            let ring = 0.5 * (sample(side * u, v - 0.06) + sample(side * u, v + 0.06));
+            track.push((u, v, ring - sample(side * u, v)));
+        }
+        let mut central: Vec<f32> = track.iter().filter(|t| t.0 < 0.15).map(|t| t.2).collect();
+        central.sort_by(f32::total_cmp);
+        let reference = central.get(central.len() / 2).copied().unwrap_or(0.0);
+        let keep = (0.5 * reference).max(5.0);
         let mut last = (0.25, vm);
         let mut found = false;
         let mut misses = 0;
-        while u < 0.75 {
-            u += px;
-            let cands = [v - px, v, v + px];
-            v = cands
-                .into_iter()
-                .min_by(|a, b| {
-                    let qa = fr.img(side * u, *a);
-                    let qb = fr.img(side * u, *b);
-                    c.blur
-                        .sample(qa[0], qa[1])
-                        .total_cmp(&c.blur.sample(qb[0], qb[1]))
-                })
-                .unwrap_or(v);
-            let q = fr.img(side * u, v);
-            let centre = c.blur.sample(q[0], q[1]);
-            let qa = fr.img(side * u, v - 0.06);
-            let qb = fr.img(side * u, v + 0.06);
-            let ring = 0.5 * (c.blur.sample(qa[0], qa[1]) + c.blur.sample(qb[0], qb[1]));
-            if ring - centre > 5.0 {
+        for &(u, v, contrast) in &track {
+            if contrast > keep {
                 last = (u, v);
                 found = true;
                 misses = 0;
