@@ -42,26 +42,24 @@ pub(super) fn chin_and_jaw(c: &Ctx, fr: &Frame, vm: f32, face: &Mask, out: &mut 
         }
         u
     };
-    let v_gon = vm + 0.2;
+    // Jaw corners (the README's "where the neck meets the face") about 0.27
+    // pupil distances below the lip line, chin corners a third of a pupil
+    // distance either side of 2.1 and 0.06 above it (means of the London
+    // set's templates, both sides averaged).
+    let v_gon = vm + 0.27;
     for (side, gon_id, chin_id) in [(1.0f32, f(2, 13), f(2, 11)), (-1.0, f(2, 14), f(2, 12))] {
         let ug = side_u(v_gon, side);
         let gconf = if ug < 1.3 { 0.35 } else { 0.15 };
         out.insert(gon_id, (fr.img(side * ug, v_gon), gconf));
-        out.insert(chin_id, (fr.img(side * 0.3, v21 - 0.06), conf * 0.5));
+        out.insert(chin_id, (fr.img(side * 0.33, v21 - 0.06), conf * 0.5));
     }
     // Cheeks and cheekbones: by proportion (the template has no clear edge).
+    // The README's cheekbone (the middle of FRL's line under the malar
+    // prominence) lies about 0.24 pupil distances outside and 0.47 below the
+    // pupil (London templates' mean), and inside the face's side.
     for (side, cheek, bone) in [(1.0f32, f(5, 1), f(5, 3)), (-1.0, f(5, 2), f(5, 4))] {
-        let us = side_u(0.45, side);
-        out.insert(
-            bone,
-            (
-                fr.img(
-                    side * (0.5 + 0.25 * (us - 0.5).clamp(0.0, 0.6)).min(us - 0.05),
-                    0.43,
-                ),
-                0.25,
-            ),
-        );
+        let us = side_u(0.47, side);
+        out.insert(bone, (fr.img(side * 0.74f32.min(us - 0.05), 0.47), 0.25));
         out.insert(cheek, (fr.img(side * 0.55f32.min(us - 0.1), 0.8), 0.2));
     }
     let _ = &c.skin;
