@@ -1,6 +1,7 @@
 //! Dev tool: renders N frames of one mode of the procedural test head, for
 //! instruction counting under `valgrind --tool=callgrind`
-//! (`cargo run --release --example rcount -- SIZE FRAMES MODE`). Not part of the product.
+//! (`cargo run --release --example rcount -- SIZE FRAMES MODE [OUT.png]`;
+//! with OUT.png the last frame is saved). Not part of the product.
 use mimic::render::*;
 fn main() {
     let a: Vec<String> = std::env::args().collect();
@@ -30,5 +31,8 @@ fn main() {
     o.texture = Some(tex);
     for _ in 0..frames {
         std::hint::black_box(r.render(&model, &posed, &o).rgba[0]);
+    }
+    if let Some(out) = a.get(4) {
+        r.frame().to_image().save(out).expect("writes the PNG");
     }
 }

@@ -8,9 +8,8 @@
 
 use super::light::{Lighting, Material};
 use super::raster::{self, screen_area2, Target};
-use super::spans::{
-    AffineGreySpan, AffineTexturedSpan, DepthSpan, FlatSpan, GouraudSpan, TexturedSpan,
-};
+use super::spans::{DepthSpan, FlatSpan, GouraudSpan};
+use super::tex_spans::{AffineSpan, Grey, PerspectiveSpan, Rgb};
 use super::texture::Texture;
 use super::ScreenVertex;
 use glam::{Vec2, Vec3};
@@ -145,31 +144,36 @@ pub(super) fn textured(
             l[0] == l[1] && l[1] == l[2]
         });
         let affine = extent * (w_hi - w_lo) <= 4.0 * AFFINE_TEXEL_ERROR * w_lo;
-        if affine && grey {
-            let attr =
-                [(a, 0), (b, 1), (c, 2)].map(|(v, k)| [v.q, texel[k][0], texel[k][1], light(v)[0]]);
-            raster::triangle_fixed(t, p, attr, &AffineGreySpan(level));
-        } else if affine {
-            let attr = [(a, 0), (b, 1), (c, 2)].map(|(v, k)| {
-                let l = light(v);
-                [v.q, texel[k][0], texel[k][1], l[0], l[1], l[2]]
-            });
-            raster::triangle_fixed(t, p, attr, &AffineTexturedSpan(level));
-        } else {
-            let attr = [(a, 0), (b, 1), (c, 2)].map(|(v, k)| {
-                let l = light(v);
-                let uv = uv[k];
-                [
-                    v.q,
-                    uv.x * v.w_inv,
-                    uv.y * v.w_inv,
-                    v.w_inv,
-                    l[0],
-                    l[1],
-                    l[2],
-                ]
-            });
-            raster::triangle(t, p, attr, &TexturedSpan(level));
+        let vs = [a, b, c];
+        match (affine, grey) {
+            (true, true) => {
+                let attr = [0, 1, 2].map(|k| [vs[k].q, texel[k][0], texel[k][1], light(vs[k])[0]]);
+                raster::triangle_fixed(t, p, attr, &AffineSpan(level, Grey));
+            }
+            (true, false) => {
+                let attr = [0, 1, 2].map(|k| {
+                    let l = light(vs[k]);
+                    [vs[k].q, texel[k][0], texel[k][1], l[0], l[1], l[2]]
+                });
+                raster::triangle_fixed(t, p, attr, &AffineSpan(level, Rgb));
+            }
+            (false, grey) => {
+                // Texel positions over w, and 1/w: linear in screen space.
+                let persp = [0, 1, 2].map(|k| {
+                    let w = vs[k].w_inv;
+                    [texel[k][0] * w, texel[k][1] * w, w]
+                });
+                if grey {
+                    let attr = [0, 1, 2].map(|k| [vs[k].q, light(vs[k])[0]]);
+                    raster::triangle_mixed(t, p, attr, persp, &PerspectiveSpan(level, Grey));
+                } else {
+                    let attr = [0, 1, 2].map(|k| {
+                        let l = light(vs[k]);
+                        [vs[k].q, l[0], l[1], l[2]]
+                    });
+                    raster::triangle_mixed(t, p, attr, persp, &PerspectiveSpan(level, Rgb));
+                }
+            }
         }
     }
 }

@@ -49,6 +49,7 @@ pub mod overlay;
 mod raster;
 mod spans;
 pub mod testface;
+mod tex_spans;
 pub mod texture;
 mod wire;
 

@@ -5,14 +5,13 @@
 //! equations in screen space; depth `q` grows toward the viewer and is tested
 //! against an epoch-tagged 24-bit depth buffer.
 //!
-//! Two entry points share the edge walk:
-//! - [`triangle_fixed`] sets up every attribute once per triangle as a
-//!   fixed-point plane, so a span costs a few integer multiply-adds. When the
-//!   triangle is too thin for the plane to be trusted to stay in the shader's
-//!   range at its pixel centres (float error on steep gradients), it falls back
-//!   to per-span values clamped at both ends.
-//! - [`triangle`] hands `f32` attributes and their x gradient to the span
-//!   (the perspective-correct textured path divides per span piece).
+//! [`triangle_fixed`] sets up every attribute once per triangle as a
+//! fixed-point plane, so a span costs a few integer multiply-adds. When the
+//! triangle is too thin for the plane to be trusted to stay in the shader's
+//! range at its pixel centres (float error on steep gradients), it falls back
+//! to per-span values clamped at both ends. [`triangle_mixed`] adds `f32`
+//! planes handed to the span as start and x gradient, unclamped (the
+//! perspective-correct textured span divides them per span piece).
 //!
 //! Spans are written straight into the RGBA byte buffer, row by row, and the
 //! shaders themselves live in `spans`. This module knows nothing about faces
@@ -34,13 +33,6 @@ pub(crate) struct Target<'a> {
     pub height: usize,
 }
 
-/// What a span of pixels does with `f32` attributes; `a[0]` is always the
-/// depth `q` (0..=2²⁴−1), `da` the change per pixel, `epoch` the tag to OR
-/// into stored depths.
-pub(crate) trait SpanShader<const N: usize> {
-    fn span(&self, rgba: &mut [u8], depth: &mut [u32], epoch: u32, a: [f32; N], da: [f32; N]);
-}
-
 /// What a span of pixels does with fixed-point attributes: `start` at the
 /// first pixel and `step` per pixel, each attribute `k` being its value times
 /// `SCALE[k]`. The rasterizer guarantees that the value at every pixel of the
@@ -50,6 +42,51 @@ pub(crate) trait FixedShader<const N: usize> {
     const SCALE: [f32; N];
     fn range(&self) -> [(f32, f32); N];
     fn span(&self, rgba: &mut [u8], depth: &mut [u32], epoch: u32, start: [i32; N], step: [i32; N]);
+}
+
+/// A [`FixedShader`] that also takes `M` `f32` attributes: their values at
+/// the span's first pixel and their change per pixel, as the plane gives
+/// them (not range-checked: the shader clamps what it derives from them).
+pub(crate) trait MixedShader<const N: usize, const M: usize> {
+    const SCALE: [f32; N];
+    fn range(&self) -> [(f32, f32); N];
+    #[allow(clippy::too_many_arguments)]
+    fn span(
+        &self,
+        rgba: &mut [u8],
+        depth: &mut [u32],
+        epoch: u32,
+        start: [i32; N],
+        step: [i32; N],
+        f: [f32; M],
+        df: [f32; M],
+    );
+}
+
+/// A [`FixedShader`] as a [`MixedShader`] without `f32` attributes.
+struct NoFloats<'s, S>(&'s S);
+
+impl<const N: usize, S: FixedShader<N>> MixedShader<N, 0> for NoFloats<'_, S> {
+    const SCALE: [f32; N] = S::SCALE;
+
+    #[inline(always)]
+    fn range(&self) -> [(f32, f32); N] {
+        self.0.range()
+    }
+
+    #[inline(always)]
+    fn span(
+        &self,
+        rgba: &mut [u8],
+        depth: &mut [u32],
+        e: u32,
+        s: [i32; N],
+        d: [i32; N],
+        _: [f32; 0],
+        _: [f32; 0],
+    ) {
+        self.0.span(rgba, depth, e, s, d)
+    }
 }
 
 /// `x.ceil()` without a libm call (the crate builds for baseline x86-64,
@@ -288,37 +325,12 @@ fn planes<const N: usize>(p: [[f32; 2]; 3], r: &Rows, attr: &[[f32; N]; 3]) -> P
     pl
 }
 
-/// Rasterizes one triangle with `N` `f32` attributes per vertex.
-#[allow(clippy::needless_range_loop)]
-#[inline]
-pub(crate) fn triangle<const N: usize, S: SpanShader<N>>(
-    t: &mut Target<'_>,
-    p: [[f32; 2]; 3],
-    attr: [[f32; N]; 3],
-    shader: &S,
-) {
-    let Some(r) = rows(p, t.height) else {
-        return;
-    };
-    let pl = planes(p, &r, &attr);
-    let epoch = t.epoch;
-    walk(t, &r, |rgba, depth, row, xs| {
-        let (fx, fy) = ((xs as i32 - pl.ax) as f32, (row - pl.ay) as f32);
-        let mut a = [0.0f32; N];
-        for k in 0..N {
-            a[k] = pl.c[k] + pl.dx[k] * fx + pl.dy[k] * fy;
-        }
-        shader.span(rgba, depth, epoch, a, pl.dx);
-    });
-}
-
 /// How far (pixels) a drawn pixel centre may be taken to lie outside the
 /// exact triangle, for the range check of [`triangle_fixed`]. The edge walk
 /// is exact to ~10⁻⁶ px; this leaves a wide margin.
 const CENTRE_SLACK: f32 = 1.0 / 64.0;
 
 /// Rasterizes one triangle with `N` attributes stepped in fixed point.
-#[allow(clippy::needless_range_loop)]
 #[inline]
 pub(crate) fn triangle_fixed<const N: usize, S: FixedShader<N>>(
     t: &mut Target<'_>,
@@ -326,10 +338,33 @@ pub(crate) fn triangle_fixed<const N: usize, S: FixedShader<N>>(
     attr: [[f32; N]; 3],
     shader: &S,
 ) {
+    triangle_mixed(t, p, attr, [[]; 3], &NoFloats(shader));
+}
+
+/// Rasterizes one triangle with `N` attributes stepped in fixed point and
+/// `M` more in `f32`.
+#[allow(clippy::needless_range_loop)]
+#[inline]
+pub(crate) fn triangle_mixed<const N: usize, const M: usize, S: MixedShader<N, M>>(
+    t: &mut Target<'_>,
+    p: [[f32; 2]; 3],
+    attr: [[f32; N]; 3],
+    floats: [[f32; M]; 3],
+    shader: &S,
+) {
     let Some(r) = rows(p, t.height) else {
         return;
     };
     let pl = planes(p, &r, &attr);
+    let fl = planes(p, &r, &floats);
+    // The f32 attributes at the span's first pixel.
+    let at = |fx: f32, fy: f32| {
+        let mut f = [0.0f32; M];
+        for k in 0..M {
+            f[k] = fl.c[k] + fl.dx[k] * fx + fl.dy[k] * fy;
+        }
+        f
+    };
     let epoch = t.epoch;
     // Trust the plane when every vertex value, widened by what float error
     // and pixel-centre slack can add, stays inside the shader's range.
@@ -368,7 +403,8 @@ pub(crate) fn triangle_fixed<const N: usize, S: FixedShader<N>>(
                     .wrapping_add(step[k].wrapping_mul(fx))
                     .wrapping_add(dyf[k].wrapping_mul(fy));
             }
-            shader.span(rgba, depth, epoch, start, step);
+            let f = at(fx as f32, fy as f32);
+            shader.span(rgba, depth, epoch, start, step, f, fl.dx);
         });
     } else {
         // Values clamped at both ends of each span, stepped between them.
@@ -391,7 +427,7 @@ pub(crate) fn triangle_fixed<const N: usize, S: FixedShader<N>>(
                 start[k] = round_i32(s * S::SCALE[k]);
                 step[k] = d as i32;
             }
-            shader.span(rgba, depth, epoch, start, step);
+            shader.span(rgba, depth, epoch, start, step, at(fx, fy), fl.dx);
         });
     }
 }

@@ -2,7 +2,8 @@
 //! slivers, and textured spans on tiny textures.
 
 use super::*;
-use crate::render::spans::{FlatSpan, GouraudSpan, TexturedSpan};
+use crate::render::spans::{FlatSpan, GouraudSpan};
+use crate::render::tex_spans::{PerspectiveSpan, Rgb};
 use crate::render::texture::Texture;
 
 fn target(w: usize, h: usize) -> (Vec<u8>, Vec<u32>, Vec<[u32; 2]>) {
@@ -14,8 +15,12 @@ fn shared_edges_cover_every_pixel_exactly_once() {
     // A square split into two triangles, with awkward fractional corners,
     // drawn additively through a counting shader.
     struct Count;
-    impl SpanShader<1> for Count {
-        fn span(&self, rgba: &mut [u8], _: &mut [u32], _: u32, _: [f32; 1], _: [f32; 1]) {
+    impl FixedShader<1> for Count {
+        const SCALE: [f32; 1] = [1.0];
+        fn range(&self) -> [(f32, f32); 1] {
+            [(-1.0, 1.0)]
+        }
+        fn span(&self, rgba: &mut [u8], _: &mut [u32], _: u32, _: [i32; 1], _: [i32; 1]) {
             for px in rgba.chunks_exact_mut(4) {
                 px[0] += 1;
             }
@@ -34,8 +39,8 @@ fn shared_edges_cover_every_pixel_exactly_once() {
     let b = [13.6, 2.2];
     let c = [12.9, 14.4];
     let d = [1.1, 13.5];
-    triangle(&mut t, [a, b, c], [[0.0]; 3], &Count);
-    triangle(&mut t, [a, c, d], [[0.0]; 3], &Count);
+    triangle_fixed(&mut t, [a, b, c], [[0.0]; 3], &Count);
+    triangle_fixed(&mut t, [a, c, d], [[0.0]; 3], &Count);
     assert!(rgba.chunks_exact(4).all(|p| p[0] <= 1), "overlap");
     let covered = rgba.chunks_exact(4).filter(|p| p[0] == 1).count();
     // Area of the quad by the shoelace formula is about 137 pixels.
@@ -63,8 +68,15 @@ fn textured_spans_sample_one_texel_textures_and_wild_coordinates() {
         };
         let tri = [[0.0, 0.0], [8.0, 0.0], [0.0, 8.0]];
         let full = 255.0;
-        let a = [[100.0, uv, uv, 1.0, full, full, full]; 3];
-        triangle(&mut t, tri, a, &TexturedSpan(&tex.levels()[0]));
+        let a = [[100.0, full, full, full]; 3];
+        let persp = [[uv, uv, 1.0]; 3];
+        triangle_mixed(
+            &mut t,
+            tri,
+            a,
+            persp,
+            &PerspectiveSpan(&tex.levels()[0], Rgb),
+        );
         assert_eq!(&rgba[0..4], &[199, 99, 49, 255], "uv {uv}");
     }
 }

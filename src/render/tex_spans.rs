@@ -1,0 +1,291 @@
+//! The textured span shaders: depth test, bilinear texel, times the light
+//! factor, along one row of a triangle.
+//!
+//! Two kinds of span share one pixel loop:
+//! - [`AffineSpan`] for triangles whose depth varies so little that texture
+//!   coordinates linear in screen space are within a fraction of a texel of
+//!   perspective-correct (the caller checks): texel positions are fixed-point
+//!   planes like every other attribute.
+//! - [`PerspectiveSpan`] divides the `f32` planes of x/w, y/w and 1/w at the
+//!   ends of every piece of at most [`TEX_PIECE`] pixels and steps linearly
+//!   between them (a span is one triangle's row, so the error is far below a
+//!   texel), which keeps divisions and float conversions out of the pixel loop.
+//!
+//! Each comes with a grey light (one factor for all channels, the usual case
+//! with white lights) or a light per channel. Light factors are 16.16 values
+//! below 256 (256 = texel unchanged), interpolated linearly in screen space
+//! as Gouraud colours are. This module does not choose mip levels or paths.
+
+use super::raster::{clamp_or_lo, round_i32, FixedShader, MixedShader};
+use super::spans::{tagged, DEPTH_RANGE, DEPTH_SCALE, FIX};
+use super::texture::MipLevel;
+
+/// A light factor in 16.16: 0 (black) up to 256 (texel unchanged).
+const LIGHT_RANGE: (f32, f32) = (0.0, 256.0);
+
+/// How a texel is lit by `L` light factors.
+pub(crate) trait Light<const L: usize> {
+    /// A texel in 16-bit lanes (see `MipLevel::sample_wide`) times the light
+    /// factors (16.16, below 256), as an opaque packed RGBA pixel.
+    fn modulate(c: u64, l: [i32; L]) -> u32;
+}
+
+/// One light factor for all channels.
+pub(crate) struct Grey;
+
+/// A light factor per channel (red, green, blue).
+pub(crate) struct Rgb;
+
+impl Light<1> for Grey {
+    /// One multiplication for the four lanes (each stays below 255·255 < 2¹⁶).
+    #[inline(always)]
+    fn modulate(c: u64, l: [i32; 1]) -> u32 {
+        let m = (c * (l[0] as u64 >> 16)) >> 8;
+        // Lane i's result is now in byte 2i; gather bytes 0, 2, 4.
+        (m & 0xff | (m >> 8) & 0xff00 | (m >> 16) & 0xff_0000) as u32 | 0xff00_0000
+    }
+}
+
+impl Light<3> for Rgb {
+    #[inline(always)]
+    fn modulate(c: u64, l: [i32; 3]) -> u32 {
+        let c = c as usize;
+        let mr = ((c & 0xff) * (l[0] as usize >> 16)) >> 8;
+        let mg = (((c >> 16) & 0xff) * (l[1] as usize >> 16)) >> 8;
+        let mb = (((c >> 32) & 0xff) * (l[2] as usize >> 16)) >> 8;
+        (mr | mg << 8 | mb << 16) as u32 | 0xff00_0000
+    }
+}
+
+/// The stepped state of a textured span: depth 24.7, texel position 16.16
+/// (0 = first texel centre), light factors 16.16.
+#[derive(Clone, Copy)]
+struct Walk<const L: usize> {
+    q: i32,
+    x: i32,
+    y: i32,
+    l: [i32; L],
+}
+
+/// Draws the pixels of `rgba`/`depth` from `w` stepped by `d`, and leaves
+/// `w` at the pixel after the last. The texel position must stay from −1 up
+/// to but excluding the level's width and height (in texels).
+#[inline(always)]
+fn pixels<const L: usize, K: Light<L>>(
+    tex: &MipLevel,
+    rgba: &mut [u8],
+    depth: &mut [u32],
+    epoch: u32,
+    w: &mut Walk<L>,
+    d: &Walk<L>,
+) {
+    for (px, z_old) in rgba.chunks_exact_mut(4).zip(depth.iter_mut()) {
+        let z = tagged(w.q, epoch);
+        if z > *z_old {
+            *z_old = z;
+            let c = tex.sample_wide(w.x >> 8, w.y >> 8);
+            px.copy_from_slice(&K::modulate(c, w.l).to_le_bytes());
+        }
+        w.q = w.q.wrapping_add(d.q);
+        w.x = w.x.wrapping_add(d.x);
+        w.y = w.y.wrapping_add(d.y);
+        for k in 0..L {
+            w.l[k] = w.l[k].wrapping_add(d.l[k]);
+        }
+    }
+}
+
+/// Texture × light with screen-linear texture coordinates. Attributes: q,
+/// texel x and y on this mip level (0 = first texel centre, y down), then the
+/// light factors.
+pub(crate) struct AffineSpan<'t, K>(pub &'t MipLevel, pub K);
+
+/// Texel positions from the padding texel before the first to the padding
+/// texel after the last (see `MipLevel::sample_wide`).
+fn texel_ranges(tex: &MipLevel) -> [(f32, f32); 2] {
+    [(-1.0, tex.width() as f32), (-1.0, tex.height() as f32)]
+}
+
+impl FixedShader<4> for AffineSpan<'_, Grey> {
+    const SCALE: [f32; 4] = [DEPTH_SCALE, FIX, FIX, FIX];
+
+    fn range(&self) -> [(f32, f32); 4] {
+        let [x, y] = texel_ranges(self.0);
+        [DEPTH_RANGE, x, y, LIGHT_RANGE]
+    }
+
+    #[inline(always)]
+    fn span(&self, rgba: &mut [u8], depth: &mut [u32], epoch: u32, s: [i32; 4], d: [i32; 4]) {
+        let mut w = Walk {
+            q: s[0],
+            x: s[1],
+            y: s[2],
+            l: [s[3]],
+        };
+        let d = Walk {
+            q: d[0],
+            x: d[1],
+            y: d[2],
+            l: [d[3]],
+        };
+        pixels::<1, Grey>(self.0, rgba, depth, epoch, &mut w, &d);
+    }
+}
+
+impl FixedShader<6> for AffineSpan<'_, Rgb> {
+    const SCALE: [f32; 6] = [DEPTH_SCALE, FIX, FIX, FIX, FIX, FIX];
+
+    fn range(&self) -> [(f32, f32); 6] {
+        let [x, y] = texel_ranges(self.0);
+        [DEPTH_RANGE, x, y, LIGHT_RANGE, LIGHT_RANGE, LIGHT_RANGE]
+    }
+
+    #[inline(always)]
+    fn span(&self, rgba: &mut [u8], depth: &mut [u32], epoch: u32, s: [i32; 6], d: [i32; 6]) {
+        let mut w = Walk {
+            q: s[0],
+            x: s[1],
+            y: s[2],
+            l: [s[3], s[4], s[5]],
+        };
+        let d = Walk {
+            q: d[0],
+            x: d[1],
+            y: d[2],
+            l: [d[3], d[4], d[5]],
+        };
+        pixels::<3, Rgb>(self.0, rgba, depth, epoch, &mut w, &d);
+    }
+}
+
+/// Texture × light, perspective-correct. Fixed-point attributes: q, then the
+/// light factors; `f32` attributes: texel x/w, texel y/w (texel positions on
+/// this mip level as for [`AffineSpan`]) and 1/w.
+pub(crate) struct PerspectiveSpan<'t, K>(pub &'t MipLevel, pub K);
+
+/// Pixels between exact (perspective-divided) texture coordinates.
+pub(crate) const TEX_PIECE: usize = 16;
+
+/// `1 / n` for the step counts of a piece (0 for 0).
+const INV_STEPS: [f32; TEX_PIECE + 1] = {
+    let mut t = [0.0f32; TEX_PIECE + 1];
+    let mut n = 1;
+    while n <= TEX_PIECE {
+        t[n] = 1.0 / n as f32;
+        n += 1;
+    }
+    t
+};
+
+/// Draws a perspective-correct span from its starting state `w` (texel
+/// position to be set per piece) and steps `d`.
+#[inline(always)]
+fn perspective<const L: usize, K: Light<L>>(
+    tex: &MipLevel,
+    rgba: &mut [u8],
+    depth: &mut [u32],
+    epoch: u32,
+    mut w: Walk<L>,
+    mut d: Walk<L>,
+    f: [f32; 3],
+    df: [f32; 3],
+) {
+    let n = depth.len();
+    let (max_x, max_y) = ((tex.width() - 1) as f32, (tex.height() - 1) as f32);
+    // Texel position (16.16) of the pixel `k` steps into the span, clamped
+    // to the texel centres; stepping between two such positions stays
+    // within a fraction of a texel of them, inside the padding.
+    let texel_at = |k: usize| {
+        let k = k as f32;
+        let inv_w = 1.0 / (f[2] + df[2] * k);
+        let x = clamp_or_lo((f[0] + df[0] * k) * inv_w, 0.0, max_x);
+        let y = clamp_or_lo((f[1] + df[1] * k) * inv_w, 0.0, max_y);
+        (round_i32(x * FIX), round_i32(y * FIX))
+    };
+    let mut start = texel_at(0);
+    let mut k0 = 0;
+    let pieces = rgba
+        .chunks_mut(4 * TEX_PIECE)
+        .zip(depth.chunks_mut(TEX_PIECE));
+    for (rgba, depth) in pieces {
+        let m = depth.len();
+        // Step to the next piece's first pixel, or to this span's last.
+        let steps = if k0 + m < n { m } else { m - 1 };
+        let end = texel_at(k0 + steps);
+        let inv = INV_STEPS[steps];
+        (w.x, w.y) = start;
+        d.x = round_i32((end.0 - start.0) as f32 * inv);
+        d.y = round_i32((end.1 - start.1) as f32 * inv);
+        pixels::<L, K>(tex, rgba, depth, epoch, &mut w, &d);
+        start = end;
+        k0 += m;
+    }
+}
+
+impl MixedShader<2, 3> for PerspectiveSpan<'_, Grey> {
+    const SCALE: [f32; 2] = [DEPTH_SCALE, FIX];
+
+    fn range(&self) -> [(f32, f32); 2] {
+        [DEPTH_RANGE, LIGHT_RANGE]
+    }
+
+    #[inline(always)]
+    fn span(
+        &self,
+        rgba: &mut [u8],
+        depth: &mut [u32],
+        epoch: u32,
+        s: [i32; 2],
+        d: [i32; 2],
+        f: [f32; 3],
+        df: [f32; 3],
+    ) {
+        let w = Walk {
+            q: s[0],
+            x: 0,
+            y: 0,
+            l: [s[1]],
+        };
+        let d = Walk {
+            q: d[0],
+            x: 0,
+            y: 0,
+            l: [d[1]],
+        };
+        perspective::<1, Grey>(self.0, rgba, depth, epoch, w, d, f, df);
+    }
+}
+
+impl MixedShader<4, 3> for PerspectiveSpan<'_, Rgb> {
+    const SCALE: [f32; 4] = [DEPTH_SCALE, FIX, FIX, FIX];
+
+    fn range(&self) -> [(f32, f32); 4] {
+        [DEPTH_RANGE, LIGHT_RANGE, LIGHT_RANGE, LIGHT_RANGE]
+    }
+
+    #[inline(always)]
+    fn span(
+        &self,
+        rgba: &mut [u8],
+        depth: &mut [u32],
+        epoch: u32,
+        s: [i32; 4],
+        d: [i32; 4],
+        f: [f32; 3],
+        df: [f32; 3],
+    ) {
+        let w = Walk {
+            q: s[0],
+            x: 0,
+            y: 0,
+            l: [s[1], s[2], s[3]],
+        };
+        let d = Walk {
+            q: d[0],
+            x: 0,
+            y: 0,
+            l: [d[1], d[2], d[3]],
+        };
+        perspective::<3, Rgb>(self.0, rgba, depth, epoch, w, d, f, df);
+    }
+}
