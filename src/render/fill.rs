@@ -127,8 +127,9 @@ pub(super) fn textured(
         let level = &tex.levels()[tex.level_for(uv_area2.abs(), area2.abs())];
         let (tw, th) = (level.width() as f32, level.height() as f32);
         let light = |v: &ScreenVertex| if front { v.front } else { v.back };
-        // Texel positions on this level (0 = first texel centre, y down).
-        let texel = uv.map(|t| [t.x * tw - 0.5, (1.0 - t.y) * th - 0.5]);
+        // Padded texel positions on this level (1 = first texel centre, y
+        // down; see `Texels::sample`).
+        let texel = uv.map(|t| [t.x * tw + 0.5, (1.0 - t.y) * th + 0.5]);
         let w = [a.w_inv, b.w_inv, c.w_inv];
         let (w_lo, w_hi) = (w[0].min(w[1]).min(w[2]), w[0].max(w[1]).max(w[2]));
         let extent = texel

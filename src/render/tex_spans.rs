@@ -57,8 +57,8 @@ impl Light<3> for Rgb {
     }
 }
 
-/// The stepped state of a textured span: depth 24.7, texel position 16.16
-/// (0 = first texel centre), light factors 16.16.
+/// The stepped state of a textured span: depth 24.7, padded texel position
+/// 16.16 (1.0 = first texel centre, see `Texels::sample`), light factors 16.16.
 #[derive(Clone, Copy)]
 struct Walk<const L: usize> {
     q: i32,
@@ -68,8 +68,8 @@ struct Walk<const L: usize> {
 }
 
 /// Draws the pixels of `rgba`/`depth` from `w` stepped by `d`, and leaves
-/// `w` at the pixel after the last. The texel position must stay from −1 up
-/// to but excluding the level's width and height (in texels).
+/// `w` at the pixel after the last. The padded texel position must stay from
+/// 0 up to but excluding the level's width and height plus one.
 #[inline(always)]
 fn pixels<const L: usize, K: Light<L>>(
     tex: &MipLevel,
@@ -79,12 +79,15 @@ fn pixels<const L: usize, K: Light<L>>(
     w: &mut Walk<L>,
     d: &Walk<L>,
 ) {
-    for (px, z_old) in rgba.chunks_exact_mut(4).zip(depth.iter_mut()) {
+    let texels = tex.texels();
+    let n = depth.len();
+    let rgba = &mut rgba[..4 * n];
+    for i in 0..n {
         let z = tagged(w.q, epoch);
-        if z > *z_old {
-            *z_old = z;
-            let c = tex.sample_wide(w.x >> 8, w.y >> 8);
-            px.copy_from_slice(&K::modulate(c, w.l).to_le_bytes());
+        if z > depth[i] {
+            depth[i] = z;
+            let c = texels.sample(w.x as u32, w.y as u32);
+            rgba[4 * i..4 * i + 4].copy_from_slice(&K::modulate(c, w.l).to_le_bytes());
         }
         w.q = w.q.wrapping_add(d.q);
         w.x = w.x.wrapping_add(d.x);
@@ -96,14 +99,15 @@ fn pixels<const L: usize, K: Light<L>>(
 }
 
 /// Texture × light with screen-linear texture coordinates. Attributes: q,
-/// texel x and y on this mip level (0 = first texel centre, y down), then the
-/// light factors.
+/// padded texel x and y on this mip level (1 = first texel centre, y down),
+/// then the light factors.
 pub(crate) struct AffineSpan<'t, K>(pub &'t MipLevel, pub K);
 
-/// Texel positions from the padding texel before the first to the padding
-/// texel after the last (see `MipLevel::sample_wide`).
+/// Padded texel positions from the padding texel before the first to the
+/// padding texel after the last (see `Texels::sample`).
 fn texel_ranges(tex: &MipLevel) -> [(f32, f32); 2] {
-    [(-1.0, tex.width() as f32), (-1.0, tex.height() as f32)]
+    let (w, h) = (tex.width() as f32, tex.height() as f32);
+    [(0.0, w + 1.0), (0.0, h + 1.0)]
 }
 
 impl FixedShader<4> for AffineSpan<'_, Grey> {
@@ -159,8 +163,8 @@ impl FixedShader<6> for AffineSpan<'_, Rgb> {
 }
 
 /// Texture × light, perspective-correct. Fixed-point attributes: q, then the
-/// light factors; `f32` attributes: texel x/w, texel y/w (texel positions on
-/// this mip level as for [`AffineSpan`]) and 1/w.
+/// light factors; `f32` attributes: texel x/w, texel y/w (padded texel
+/// positions on this mip level as for [`AffineSpan`]) and 1/w.
 pub(crate) struct PerspectiveSpan<'t, K>(pub &'t MipLevel, pub K);
 
 /// Pixels between exact (perspective-divided) texture coordinates.
@@ -191,15 +195,15 @@ fn perspective<const L: usize, K: Light<L>>(
     df: [f32; 3],
 ) {
     let n = depth.len();
-    let (max_x, max_y) = ((tex.width() - 1) as f32, (tex.height() - 1) as f32);
+    let (max_x, max_y) = (tex.width() as f32, tex.height() as f32);
     // Texel position (16.16) of the pixel `k` steps into the span, clamped
     // to the texel centres; stepping between two such positions stays
     // within a fraction of a texel of them, inside the padding.
     let texel_at = |k: usize| {
         let k = k as f32;
         let inv_w = 1.0 / (f[2] + df[2] * k);
-        let x = clamp_or_lo((f[0] + df[0] * k) * inv_w, 0.0, max_x);
-        let y = clamp_or_lo((f[1] + df[1] * k) * inv_w, 0.0, max_y);
+        let x = clamp_or_lo((f[0] + df[0] * k) * inv_w, 1.0, max_x);
+        let y = clamp_or_lo((f[1] + df[1] * k) * inv_w, 1.0, max_y);
         (round_i32(x * FIX), round_i32(y * FIX))
     };
     let mut start = texel_at(0);

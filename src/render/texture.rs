@@ -129,14 +129,45 @@ impl MipLevel {
     /// weights all four channels of a texel.
     #[inline(always)]
     pub(crate) fn sample_wide(&self, ix: i32, iy: i32) -> u64 {
-        let (ax, ay) = ((ix & 255) as u64, (iy & 255) as u64);
+        self.texels()
+            .sample(((ix + 256) << 8) as u32, ((iy + 256) << 8) as u32)
+    }
+
+    /// The level's texels as a [`Texels`] view for sampling in a loop.
+    #[inline(always)]
+    pub(crate) fn texels(&self) -> Texels<'_> {
+        Texels {
+            texels: &self.texels,
+            stride: self.stride,
+        }
+    }
+}
+
+/// A borrowed view of a level's padded texels: what a span's pixel loop
+/// keeps in registers.
+#[derive(Clone, Copy)]
+pub(crate) struct Texels<'t> {
+    texels: &'t [u64],
+    stride: usize,
+}
+
+impl Texels<'_> {
+    /// As [`MipLevel::sample_wide`], at a *padded* texel position in 16.16
+    /// fixed point: 0 is the centre of the padding texel before the first,
+    /// 1.0 the first texel's centre; from 0 up to but excluding the width
+    /// (height) plus one.
+    #[inline(always)]
+    pub(crate) fn sample(self, px: u32, py: u32) -> u64 {
+        let (ax, ay) = ((px >> 8 & 255) as u64, (py >> 8 & 255) as u64);
         let w11 = (ax * ay + 128) >> 8;
         let (w01, w10) = (ax - w11, ay - w11);
         let w00 = 256 + w11 - ax - ay;
-        let i0 = ((iy >> 8) + 1) as usize * self.stride + ((ix >> 8) + 1) as usize;
-        let t = &self.texels;
-        let top = t[i0] * w00 + t[i0 + 1] * w01;
-        let bottom = t[i0 + self.stride] * w10 + t[i0 + self.stride + 1] * w11;
+        let s = self.stride;
+        let i0 = (py >> 16) as usize * s + (px >> 16) as usize;
+        // One bounds check for the 2×2 block.
+        let block = &self.texels[i0..i0 + s + 2];
+        let top = block[0] * w00 + block[1] * w01;
+        let bottom = block[s] * w10 + block[s + 1] * w11;
         ((top + bottom) >> 8) & LANES
     }
 }
