@@ -5,12 +5,22 @@
 //! column and then followed column by column (its height may change by at most
 //! a pixel per column, so it cannot jump to hair or to the eye), inward and
 //! outward, until its contrast fades below a fraction of the seed's for a
-//! sustained stretch. The ends of the track are the inner and outer brow ends;
-//! the top (4.3/4.4) is the highest point of the upper brow edge over the
-//! middle of the track. Where the outer tail fades too early (thin or light
-//! brows) its end is placed by proportion with a lower confidence.
+//! sustained stretch (a fifth of the seed's contrast: the README's brow ends
+//! are where the thin tail has all but faded). The tail may fall well below
+//! the seed, and beyond the outer eye corner the skin sample below the ridge
+//! may go down to the eye line. The ends of the track are the inner and outer
+//! brow ends; the top (4.3/4.4) is the upper brow edge just outside the pupil
+//! column. Where the outer tail fades too early (thin or light brows) its end
+//! is placed by proportion with a lower confidence.
 
 use super::frontal::{f, Ctx, Found, Frame};
+
+/// Mean brow ends from the pupil (outward u, down v; pupil distances), the
+/// two sides averaged: the inner end is about over the inner eye corner, the
+/// tail a fifth of a pupil distance beyond the outer one and 0.14 above the
+/// eye line. Measured on the London set's templates (12 people).
+const INNER_END: [f32; 2] = [-0.257, -0.25];
+const OUTER_END: [f32; 2] = [0.42, -0.14];
 
 /// Ridge contrast at frame (u, v): the darker of skin above and below, minus the
 /// ridge; `floor` keeps the lower sample above the eye.
@@ -42,7 +52,7 @@ fn follow(
     dir: f32,
     len: f32,
     keep: f32,
-    floor: f32,
+    floor: impl Fn(f32) -> f32,
 ) -> (Vec<(f32, f32, f32)>, usize) {
     let px = fr.px();
     let (mut u, mut v) = start;
@@ -51,9 +61,10 @@ fn follow(
     let mut gap = 0.0;
     while (u - start.0).abs() < len {
         u += dir * px;
-        let (nv, s) = step(c, fr, u, v, floor);
-        // A brow rises or falls by well under 0.15 pupil distances along its length.
-        v = nv.clamp(start.1 - 0.15, start.1 + 0.15);
+        let (nv, s) = step(c, fr, u, v, floor(u));
+        // A brow rises by well under 0.15 pupil distances from its seed; its
+        // tail falls by up to about 0.25 (4.3 to 4.5: ≈ 0.23, Farkas 1994 ex–os).
+        v = nv.clamp(start.1 - 0.15, start.1 + 0.25);
         track.push((u, v, s));
         if s >= keep {
             last = track.len() - 1;
@@ -74,7 +85,16 @@ pub(super) fn brows(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], out: &mut F
         let pu = fr.uv(pupil);
         // Outward direction in u: toward the image edge on this side.
         let out_dir = if subject_left { 1.0 } else { -1.0 };
-        let floor = pu[1] - 0.1;
+        // The lower ridge sample stays above the eye; beyond the outer eye
+        // corner (≈ 0.22 pupil distances out from the pupil) there is no eye
+        // below the brow tail, only the temple.
+        let floor = |u: f32| {
+            if (u - pu[0]) * out_dir > 0.25 {
+                pu[1] + 0.1
+            } else {
+                pu[1] - 0.1
+            }
+        };
         // Seed: strongest ridge over the columns near the pupil.
         let mut seed = (pu[0], pu[1] - 0.35, f32::MIN);
         let mut k = -0.1;
@@ -82,7 +102,7 @@ pub(super) fn brows(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], out: &mut F
             let u = pu[0] + out_dir * k;
             let mut v = pu[1] - 0.65;
             while v <= pu[1] - 0.15 {
-                let s = ridge(c, fr, u, v, floor);
+                let s = ridge(c, fr, u, v, floor(u));
                 if s > seed.2 {
                     seed = (u, v, s);
                 }
@@ -90,14 +110,14 @@ pub(super) fn brows(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], out: &mut F
             }
             k += 2.0 * px;
         }
-        let keep = 0.35 * seed.2.max(1.0);
+        let keep = 0.2 * seed.2.max(1.0);
         // Inward stops short of the midline; outward up to 0.75 pupil distances.
         let inward_len = (seed.0.abs() - 0.04).max(0.05);
         let (inner_track, i_in) =
-            follow(c, fr, (seed.0, seed.1), -out_dir, inward_len, keep, floor);
+            follow(c, fr, (seed.0, seed.1), -out_dir, inward_len, keep, &floor);
         let outward_len = 0.75 - (seed.0 - pu[0]) * out_dir;
         let (outer_track, i_out) =
-            follow(c, fr, (seed.0, seed.1), out_dir, outward_len, keep, floor);
+            follow(c, fr, (seed.0, seed.1), out_dir, outward_len, keep, &floor);
         let conf = (seed.2 / 40.0).clamp(0.15, 0.75);
         let inner = inner_track
             .get(i_in)
@@ -116,48 +136,40 @@ pub(super) fn brows(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], out: &mut F
             let u = pu[0] + out_dir * 0.4;
             ((u, outer_end.1 + 0.3 * (u - outer_end.0).abs() * 0.3), 0.2)
         };
-        // Top: the highest point of the upper brow edge (halfway from the ridge
-        // to the skin above) over the middle half of the track.
-        let mut cols: Vec<(f32, f32)> = inner_track
-            [..=i_in.min(inner_track.len().saturating_sub(1))]
+        // Top (4.3/4.4): the README's point is the mean of "top of the brow
+        // above the pupil" and "top of the brow", which sit just outside the
+        // pupil column; its height is the upper brow edge (halfway from the
+        // ridge to the skin above) on the track at that column.
+        let u_top = pu[0] + out_dir * 0.04;
+        let v_ridge = inner_track[..=i_in.min(inner_track.len().saturating_sub(1))]
             .iter()
-            .rev()
             .chain(std::iter::once(&(seed.0, seed.1, seed.2)))
             .chain(outer_track[..=i_out.min(outer_track.len().saturating_sub(1))].iter())
-            .map(|p| (p.0, p.1))
-            .collect();
-        if cols.is_empty() {
-            cols.push((seed.0, seed.1));
+            .min_by(|a, b| (a.0 - u_top).abs().total_cmp(&(b.0 - u_top).abs()))
+            .map_or(seed.1, |p| p.1);
+        let sample = |u: f32, v: f32| {
+            let q = fr.img(u, v);
+            c.blur.sample(q[0], q[1])
+        };
+        let half = 0.5 * (sample(u_top, v_ridge) + sample(u_top, v_ridge - 0.2));
+        let mut v = v_ridge;
+        while v > v_ridge - 0.2 && sample(u_top, v) <= half {
+            v -= px;
         }
-        let (lo, hi) = (cols.len() / 4, (3 * cols.len() / 4).max(cols.len() / 4));
-        let mut top = (seed.0, seed.1);
-        for &(u, v0) in &cols[lo..=hi.min(cols.len() - 1)] {
-            let dark = {
-                let q = fr.img(u, v0);
-                c.blur.sample(q[0], q[1])
-            };
-            let skin = {
-                let q = fr.img(u, v0 - 0.2);
-                c.blur.sample(q[0], q[1])
-            };
-            let half = 0.5 * (dark + skin);
-            let mut v = v0;
-            while v > v0 - 0.2 {
-                let q = fr.img(u, v);
-                if c.blur.sample(q[0], q[1]) > half {
-                    break;
-                }
-                v -= px;
-            }
-            if v < top.1 {
-                top = (u, v);
-            }
-        }
+        let top = (u_top, v);
         let (inner_id, top_id, outer_id) = if subject_left {
             (f(4, 1), f(4, 3), f(4, 5))
         } else {
             (f(4, 2), f(4, 4), f(4, 6))
         };
+        // The brow ends are where the ridge fades, which a tracker finds with
+        // much scatter; each is averaged with equal weight with its mean
+        // position from the pupil (a shape prior, as in a point distribution
+        // model).
+        let prior = |du: f32, dv: f32| (pu[0] + out_dir * du, pu[1] + dv);
+        let blend = |m: (f32, f32), p: (f32, f32)| (0.5 * (m.0 + p.0), 0.5 * (m.1 + p.1));
+        let inner = blend(inner, prior(INNER_END[0], INNER_END[1]));
+        let outer = blend(outer, prior(OUTER_END[0], OUTER_END[1]));
         out.insert(inner_id, (fr.img(inner.0, inner.1), conf));
         out.insert(outer_id, (fr.img(outer.0, outer.1), outer_conf));
         out.insert(top_id, (fr.img(top.0, top.1), conf));

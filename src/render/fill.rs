@@ -8,9 +8,8 @@
 
 use super::light::{Lighting, Material};
 use super::raster::{self, screen_area2, Target};
-use super::spans::{
-    AffineGreySpan, AffineTexturedSpan, DepthSpan, FlatSpan, GouraudSpan, TexturedSpan,
-};
+use super::spans::{DepthSpan, FlatSpan, GouraudSpan};
+use super::tex_spans::{AffineSpan, Grey, PerspectiveSpan, Rgb};
 use super::texture::Texture;
 use super::ScreenVertex;
 use glam::{Vec2, Vec3};
@@ -128,8 +127,9 @@ pub(super) fn textured(
         let level = &tex.levels()[tex.level_for(uv_area2.abs(), area2.abs())];
         let (tw, th) = (level.width() as f32, level.height() as f32);
         let light = |v: &ScreenVertex| if front { v.front } else { v.back };
-        // Texel positions on this level (0 = first texel centre, y down).
-        let texel = uv.map(|t| [t.x * tw - 0.5, (1.0 - t.y) * th - 0.5]);
+        // Padded texel positions on this level (1 = first texel centre, y
+        // down; see `Texels::sample`).
+        let texel = uv.map(|t| [t.x * tw + 0.5, (1.0 - t.y) * th + 0.5]);
         let w = [a.w_inv, b.w_inv, c.w_inv];
         let (w_lo, w_hi) = (w[0].min(w[1]).min(w[2]), w[0].max(w[1]).max(w[2]));
         let extent = texel
@@ -145,31 +145,36 @@ pub(super) fn textured(
             l[0] == l[1] && l[1] == l[2]
         });
         let affine = extent * (w_hi - w_lo) <= 4.0 * AFFINE_TEXEL_ERROR * w_lo;
-        if affine && grey {
-            let attr =
-                [(a, 0), (b, 1), (c, 2)].map(|(v, k)| [v.q, texel[k][0], texel[k][1], light(v)[0]]);
-            raster::triangle_fixed(t, p, attr, &AffineGreySpan(level));
-        } else if affine {
-            let attr = [(a, 0), (b, 1), (c, 2)].map(|(v, k)| {
-                let l = light(v);
-                [v.q, texel[k][0], texel[k][1], l[0], l[1], l[2]]
-            });
-            raster::triangle_fixed(t, p, attr, &AffineTexturedSpan(level));
-        } else {
-            let attr = [(a, 0), (b, 1), (c, 2)].map(|(v, k)| {
-                let l = light(v);
-                let uv = uv[k];
-                [
-                    v.q,
-                    uv.x * v.w_inv,
-                    uv.y * v.w_inv,
-                    v.w_inv,
-                    l[0],
-                    l[1],
-                    l[2],
-                ]
-            });
-            raster::triangle(t, p, attr, &TexturedSpan(level));
+        let vs = [a, b, c];
+        match (affine, grey) {
+            (true, true) => {
+                let attr = [0, 1, 2].map(|k| [vs[k].q, texel[k][0], texel[k][1], light(vs[k])[0]]);
+                raster::triangle_fixed(t, p, attr, &AffineSpan(level, Grey));
+            }
+            (true, false) => {
+                let attr = [0, 1, 2].map(|k| {
+                    let l = light(vs[k]);
+                    [vs[k].q, texel[k][0], texel[k][1], l[0], l[1], l[2]]
+                });
+                raster::triangle_fixed(t, p, attr, &AffineSpan(level, Rgb));
+            }
+            (false, grey) => {
+                // Texel positions over w, and 1/w: linear in screen space.
+                let persp = [0, 1, 2].map(|k| {
+                    let w = vs[k].w_inv;
+                    [texel[k][0] * w, texel[k][1] * w, w]
+                });
+                if grey {
+                    let attr = [0, 1, 2].map(|k| [vs[k].q, light(vs[k])[0]]);
+                    raster::triangle_mixed(t, p, attr, persp, &PerspectiveSpan(level, Grey));
+                } else {
+                    let attr = [0, 1, 2].map(|k| {
+                        let l = light(vs[k]);
+                        [vs[k].q, l[0], l[1], l[2]]
+                    });
+                    raster::triangle_mixed(t, p, attr, persp, &PerspectiveSpan(level, Rgb));
+                }
+            }
         }
     }
 }
