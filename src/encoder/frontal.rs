@@ -393,7 +393,18 @@ fn nose(c: &Ctx, fr: &Frame, out: &mut Found) -> f32 {
         out.insert(wing_id, (fr.img(side * uw, v_wing), wconf));
     }
     let v15 = bottoms.iter().sum::<f32>() / bottoms.len().max(1) as f32;
-    out.insert(f(9, 15), (fr.img(0.0, v15), conf));
+    // 9.15 (subnasale, where the columella meets the lip): the darkest point
+    // of the midline's shadow under the columella, just below the nostrils.
+    let (v_sn, _) = scan(v15 - 0.05, v15 + 0.1, px, |v| {
+        -[-0.02f32, 0.0, 0.02]
+            .iter()
+            .map(|&u| {
+                let q = fr.img(u, v);
+                c.blur.sample(q[0], q[1])
+            })
+            .sum::<f32>()
+    });
+    out.insert(f(9, 15), (fr.img(0.0, v_sn), conf));
     // Nose tip: by proportion above the base, on the midline.
     out.insert(f(9, 3), (fr.img(0.0, v15 - 0.2), conf * 0.6));
     // Bridge (frontal approximation): midline at pupil level.
