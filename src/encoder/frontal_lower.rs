@@ -2,6 +2,8 @@
 //! jaw and cheeks; hairline, head top and ears (the mouth is in
 //! [`super::frontal_mouth`]). Each step measures in the face frame set by the pupils.
 
+use mimic_proto::FeatureId;
+
 use super::frontal::{f, scan, Ctx, Found, Frame};
 use super::segment::Mask;
 
@@ -64,6 +66,16 @@ pub(super) fn chin_and_jaw(c: &Ctx, fr: &Frame, vm: f32, face: &Mask, out: &mut 
     }
     let _ = &c.skin;
 }
+
+/// Mean hairline and skull-top positions in the face frame (u, v in pupil
+/// distances from the pupils' midpoint; London templates, 12 people, the two
+/// temple corners averaged).
+const HAIR_MEANS: [(FeatureId, [f32; 2]); 4] = [
+    (f(11, 1), [0.0, -1.18]),
+    (f(11, 2), [-0.84, -0.925]),
+    (f(11, 3), [0.84, -0.925]),
+    (f(11, 4), [0.0, -1.67]),
+];
 
 pub(super) fn upper_head(c: &Ctx, fr: &Frame, out: &mut Found) {
     let px = fr.px();
@@ -133,6 +145,16 @@ pub(super) fn upper_head(c: &Ctx, fr: &Frame, out: &mut Found) {
         Some(v) => out.insert(f(11, 4), (fr.img(0.0, v), 0.25)),
         None => out.insert(f(11, 4), (fr.img(0.0, -1.6), 0.15)),
     };
+    // The hairline and skull top are measured with much scatter (fringes,
+    // blond hair that passes the skin test, big hair): each is averaged with
+    // equal weight with its mean position in the face frame, a shape prior as
+    // in a point distribution model.
+    for (id, mean) in HAIR_MEANS {
+        if let Some((p, _)) = out.get_mut(&id) {
+            let q = fr.img(mean[0], mean[1]);
+            *p = [0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])];
+        }
+    }
     // Ears: where the outer skin extent bulges beyond the line from the temple
     // to the jaw (the ears stick out of the face outline); by proportion when
     // hair hides them.
