@@ -16,7 +16,8 @@ use mimic_proto::FeatureId;
 
 use super::profile_ear;
 use super::profile_interior::{
-    darkest_near, follow_mouth_line, shrink_to_prior, PRIOR_3_12, PRIOR_3_8, PRIOR_4_6, PRIOR_8_4,
+    darkest_near, follow_mouth_line, shrink_to_prior, PRIOR_11_1_Y, PRIOR_3_12, PRIOR_3_8,
+    PRIOR_4_6, PRIOR_8_4,
 };
 use super::profile_outline::{deepest_under_hull, farthest_from_chord, polyline};
 pub use super::profile_outline::{snap_to_outline, Outline, ON_OUTLINE};
@@ -226,6 +227,9 @@ pub fn locate(gray: &Plane, fg: &Mask, skin: &Mask, refine: bool) -> Result<Foun
         Some(y) if (y as f32) < bridge[1] - 0.2 * l => (y, 0.6),
         _ => (row(bridge[1] - 0.55 * l), 0.2),
     };
+    // Its height is averaged with the prior like the interior points, then
+    // put back on the outline.
+    let hl = row(0.5 * (hl as f32 + bridge[1] + PRIOR_11_1_Y * l));
     out.insert(f(11, 1), ([o.xs(hl), hl as f32], hl_conf));
 
     // Eye: darkest compact spot behind the bridge.

@@ -1,7 +1,7 @@
 //! Interior points of the profile ([`super::profile`]): the searches for the
 //! brow end (darkest spot near its expected place) and the mouth corner
 //! (following the dark line between the lips), and the shape prior that
-//! steadies them and the eye corners: each measured point is averaged with
+//! steadies them, the eye corners and the hairline's height: each measured point is averaged with
 //! equal weight with its mean position from the nose bridge 9.12 in units of
 //! the README's length `l` (9.12–2.1), as a point distribution model would
 //! pull a noisy fit towards the mean shape. Knows nothing of the outline.
@@ -15,6 +15,8 @@ pub const PRIOR_3_12: [f32; 2] = [-0.126, 0.020];
 pub const PRIOR_3_8: [f32; 2] = [-0.240, -0.010];
 pub const PRIOR_4_6: [f32; 2] = [-0.274, -0.153];
 pub const PRIOR_8_4: [f32; 2] = [-0.103, 0.593];
+/// Height of the hairline 11.1 on the outline (same units).
+pub const PRIOR_11_1_Y: f32 = -0.61;
 
 /// The measured point `m` averaged with equal weight with its prior position.
 pub fn shrink_to_prior(m: [f32; 2], prior: [f32; 2], bridge: [f32; 2], l: f32) -> [f32; 2] {
