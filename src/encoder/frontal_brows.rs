@@ -114,10 +114,10 @@ pub(super) fn brows(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], out: &mut F
         // Inward stops short of the midline; outward up to 0.75 pupil distances.
         let inward_len = (seed.0.abs() - 0.04).max(0.05);
         let (inner_track, i_in) =
-            follow(c, fr, (seed.0, seed.1), -out_dir, inward_len, keep, &floor);
+            follow(c, fr, (seed.0, seed.1), -out_dir, inward_len, keep, floor);
         let outward_len = 0.75 - (seed.0 - pu[0]) * out_dir;
         let (outer_track, i_out) =
-            follow(c, fr, (seed.0, seed.1), out_dir, outward_len, keep, &floor);
+            follow(c, fr, (seed.0, seed.1), out_dir, outward_len, keep, floor);
         let conf = (seed.2 / 40.0).clamp(0.15, 0.75);
         let inner = inner_track
             .get(i_in)
