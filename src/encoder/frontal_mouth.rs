@@ -164,8 +164,11 @@ fn lip_borders(c: &Ctx, fr: &Frame, vm: f32, mw: f32, prof: &[(f32, f32)], out: 
     };
     out.insert(f(8, 2), (fr.img(0.0, v82), c82));
     let ub = 0.14 * mw;
-    let (v89, s89) = lip_edge(-ub, vm - 0.3, vm - 0.04, true);
-    let (v810, s810) = lip_edge(ub, vm - 0.3, vm - 0.04, true);
+    // The peaks stand only a little above the bow's dip 8.1 (a Cupid's bow is
+    // shallow): they are searched in a narrow band around its height, so a
+    // philtrum or nostril shadow higher up cannot win.
+    let (v89, s89) = lip_edge(-ub, v81 - 0.08, v81 + 0.02, true);
+    let (v810, s810) = lip_edge(ub, v81 - 0.08, v81 + 0.02, true);
     out.insert(f(8, 9), (fr.img(-ub, v89), (s89 / 12.0).clamp(0.2, 0.7)));
     out.insert(f(8, 10), (fr.img(ub, v810), (s810 / 12.0).clamp(0.2, 0.7)));
 }
