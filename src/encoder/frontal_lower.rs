@@ -211,7 +211,15 @@ pub(super) fn upper_head(c: &Ctx, fr: &Frame, out: &mut Found) {
         }
         match best {
             Some((v0, v1)) if v1 - v0 >= 0.3 => {
-                let top_u = ext(v0 + 0.04) - 0.04;
+                // The top sits on the ear's outer rim: the widest skin extent
+                // over the ear's upper third (hair over the ear's root can cut
+                // the skin off at the temple in the top rows themselves).
+                let top_u = (0..)
+                    .map(|k| v0 + k as f32 * px)
+                    .take_while(|v| *v <= v0 + 0.15)
+                    .map(ext)
+                    .fold(f32::MIN, f32::max)
+                    - 0.04;
                 let lobe_u = ext(v1 - 0.04) - 0.06;
                 out.insert(top_id, (fr.img(side * top_u, v0), 0.45));
                 out.insert(lobe_id, (fr.img(side * lobe_u, v1), 0.4));
