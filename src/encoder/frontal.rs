@@ -306,44 +306,12 @@ pub fn locate(
     let lip_v = frontal_mouth::mouth(&ctx, &fr, nose_v, &mut out);
     frontal_lower::chin_and_jaw(&ctx, &fr, lip_v, &face, &mut out);
     frontal_lower::upper_head(&ctx, &fr, &mut out);
-    centre_lower_midline(&fr, &mut out);
+    frontal_mouth::centre_lower_midline(&fr, &mut out);
     for (p, _) in out.values_mut() {
         p[0] = p[0].clamp(0.0, (w - 1) as f32);
         p[1] = p[1].clamp(0.0, (h - 1) as f32);
     }
     Ok((out, fr))
-}
-
-/// The lips and chin are measured on the frame's midline (the perpendicular
-/// through the pupils' midpoint), but with the head a little turned or the face
-/// a little asymmetric the lower face's midline runs through the middle of the
-/// mouth instead: the mouth and chin midline points are moved sideways to the
-/// mouth corners' midpoint (their heights stay as measured).
-fn centre_lower_midline(fr: &Frame, out: &mut Found) {
-    let (Some(a), Some(b)) = (out.get(&f(8, 3)), out.get(&f(8, 4))) else {
-        return;
-    };
-    let mid = 0.5 * (fr.uv(a.0)[0] + fr.uv(b.0)[0]);
-    // Corners found far off-centre are not trusted to move the midline.
-    if mid.abs() > 0.1 {
-        return;
-    }
-    let shift = [mid * fr.d * fr.e1[0], mid * fr.d * fr.e1[1]];
-    for id in [
-        f(2, 2),
-        f(2, 3),
-        f(8, 1),
-        f(8, 2),
-        f(8, 9),
-        f(8, 10),
-        f(2, 1),
-        f(2, 10),
-    ] {
-        if let Some((p, _)) = out.get_mut(&id) {
-            p[0] += shift[0];
-            p[1] += shift[1];
-        }
-    }
 }
 
 /// Returns the frame v of the nose base (9.15).

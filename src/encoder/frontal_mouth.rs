@@ -8,7 +8,8 @@
 //! position of the stomion below the subnasale (sn–sto ≈ 20–22 mm, Farkas 1994,
 //! ≈ 0.35 of the ≈ 62 mm pupil distance). The lower lip border is the upper
 //! edge of the shadow band under the lower lip, the upper border the strongest
-//! skin-to-lip change of colour (Cr) and brightness. Does not look at the chin.
+//! skin-to-lip change of colour (Cr) and brightness. Does not look at the chin
+//! (it only moves the chin's midline points to the mouth's midline afterwards).
 
 use super::frontal::{f, scan, Ctx, Found, Frame};
 
@@ -171,4 +172,36 @@ fn lip_borders(c: &Ctx, fr: &Frame, vm: f32, mw: f32, prof: &[(f32, f32)], out: 
     let (v810, s810) = lip_edge(ub, v81 - 0.08, v81 + 0.02, true);
     out.insert(f(8, 9), (fr.img(-ub, v89), (s89 / 12.0).clamp(0.2, 0.7)));
     out.insert(f(8, 10), (fr.img(ub, v810), (s810 / 12.0).clamp(0.2, 0.7)));
+}
+
+/// The lips and chin are measured on the frame's midline (the perpendicular
+/// through the pupils' midpoint), but with the head a little turned or the face
+/// a little asymmetric the lower face's midline runs through the middle of the
+/// mouth instead: the mouth and chin midline points are moved sideways to the
+/// mouth corners' midpoint (their heights stay as measured).
+pub(super) fn centre_lower_midline(fr: &Frame, out: &mut Found) {
+    let (Some(a), Some(b)) = (out.get(&f(8, 3)), out.get(&f(8, 4))) else {
+        return;
+    };
+    let mid = 0.5 * (fr.uv(a.0)[0] + fr.uv(b.0)[0]);
+    // Corners found far off-centre are not trusted to move the midline.
+    if mid.abs() > 0.1 {
+        return;
+    }
+    let shift = [mid * fr.d * fr.e1[0], mid * fr.d * fr.e1[1]];
+    for id in [
+        f(2, 2),
+        f(2, 3),
+        f(8, 1),
+        f(8, 2),
+        f(8, 9),
+        f(8, 10),
+        f(2, 1),
+        f(2, 10),
+    ] {
+        if let Some((p, _)) = out.get_mut(&id) {
+            p[0] += shift[0];
+            p[1] += shift[1];
+        }
+    }
 }
