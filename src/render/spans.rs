@@ -46,12 +46,14 @@ impl FixedShader<4> for GouraudSpan {
     #[inline(always)]
     fn span(&self, rgba: &mut [u8], depth: &mut [u32], epoch: u32, s: [i32; 4], d: [i32; 4]) {
         let [mut q, mut r, mut g, mut b] = s;
-        for (px, z_old) in rgba.chunks_exact_mut(4).zip(depth.iter_mut()) {
+        let n = depth.len();
+        let rgba = &mut rgba[..4 * n];
+        for i in 0..n {
             let z = tagged(q, epoch);
-            if z > *z_old {
-                *z_old = z;
+            if z > depth[i] {
+                depth[i] = z;
                 let c = channel(r) | channel(g) << 8 | channel(b) << 16 | 0xff00_0000;
-                px.copy_from_slice(&c.to_le_bytes());
+                rgba[4 * i..4 * i + 4].copy_from_slice(&c.to_le_bytes());
             }
             q = q.wrapping_add(d[0]);
             r = r.wrapping_add(d[1]);
