@@ -207,6 +207,17 @@ fn perspective<const L: usize, K: Light<L>>(
         (round_i32(x * FIX), round_i32(y * FIX))
     };
     let mut start = texel_at(0);
+    if n <= TEX_PIECE {
+        // One piece (most spans): no chunking.
+        let last = n.saturating_sub(1);
+        let end = texel_at(last);
+        let inv = INV_STEPS[last];
+        (w.x, w.y) = start;
+        d.x = round_i32((end.0 - start.0) as f32 * inv);
+        d.y = round_i32((end.1 - start.1) as f32 * inv);
+        pixels::<L, K>(tex, rgba, depth, epoch, &mut w, &d);
+        return;
+    }
     let mut k0 = 0;
     let pieces = rgba
         .chunks_mut(4 * TEX_PIECE)
