@@ -26,8 +26,8 @@ const LIGHT_RANGE: (f32, f32) = (0.0, 256.0);
 /// How a texel is lit by `L` light factors.
 pub(crate) trait Light<const L: usize> {
     /// A texel in 16-bit lanes (see `MipLevel::sample_wide`) times the light
-    /// factors (16.16, below 256), as an opaque packed RGBA pixel.
-    fn modulate(c: u64, l: [i32; L]) -> u32;
+    /// factors (16.16, below 256): red, green and blue.
+    fn modulate(c: u64, l: [i32; L]) -> [u8; 3];
 }
 
 /// One light factor for all channels.
@@ -39,21 +39,21 @@ pub(crate) struct Rgb;
 impl Light<1> for Grey {
     /// One multiplication for the four lanes (each stays below 255·255 < 2¹⁶).
     #[inline(always)]
-    fn modulate(c: u64, l: [i32; 1]) -> u32 {
-        let m = (c * (l[0] as u64 >> 16)) >> 8;
-        // Lane i's result is now in byte 2i; gather bytes 0, 2, 4.
-        (m & 0xff | (m >> 8) & 0xff00 | (m >> 16) & 0xff_0000) as u32 | 0xff00_0000
+    fn modulate(c: u64, l: [i32; 1]) -> [u8; 3] {
+        // Lane i's result ends up in byte 2i + 1.
+        let m = c * (l[0] as u64 >> 16);
+        [(m >> 8) as u8, (m >> 24) as u8, (m >> 40) as u8]
     }
 }
 
 impl Light<3> for Rgb {
     #[inline(always)]
-    fn modulate(c: u64, l: [i32; 3]) -> u32 {
+    fn modulate(c: u64, l: [i32; 3]) -> [u8; 3] {
         let c = c as usize;
-        let mr = ((c & 0xff) * (l[0] as usize >> 16)) >> 8;
-        let mg = (((c >> 16) & 0xff) * (l[1] as usize >> 16)) >> 8;
-        let mb = (((c >> 32) & 0xff) * (l[2] as usize >> 16)) >> 8;
-        (mr | mg << 8 | mb << 16) as u32 | 0xff00_0000
+        let mr = (c & 0xff) * (l[0] as usize >> 16);
+        let mg = ((c >> 16) & 0xff) * (l[1] as usize >> 16);
+        let mb = ((c >> 32) & 0xff) * (l[2] as usize >> 16);
+        [(mr >> 8) as u8, (mg >> 8) as u8, (mb >> 8) as u8]
     }
 }
 
@@ -87,7 +87,8 @@ fn pixels<const L: usize, K: Light<L>>(
         if z > depth[i] {
             depth[i] = z;
             let c = texels.sample(w.x as u32, w.y as u32);
-            rgba[4 * i..4 * i + 4].copy_from_slice(&K::modulate(c, w.l).to_le_bytes());
+            let [r, g, b] = K::modulate(c, w.l);
+            rgba[4 * i..4 * i + 4].copy_from_slice(&[r, g, b, 255]);
         }
         w.q = w.q.wrapping_add(d.q);
         w.x = w.x.wrapping_add(d.x);
