@@ -28,8 +28,8 @@ pub(super) fn tagged(q: i32, epoch: u32) -> u32 {
 
 /// A 16.16 channel as a byte (in range by construction).
 #[inline(always)]
-fn channel(v: i32) -> u32 {
-    (v >> 16) as u32 & 0xff
+fn channel(v: i32) -> u8 {
+    (v >> 16) as u8
 }
 
 /// Per-vertex colour interpolated: Gouraud shading. Attributes: q, then red,
@@ -52,8 +52,8 @@ impl FixedShader<4> for GouraudSpan {
             let z = tagged(q, epoch);
             if z > depth[i] {
                 depth[i] = z;
-                let c = channel(r) | channel(g) << 8 | channel(b) << 16 | 0xff00_0000;
-                rgba[4 * i..4 * i + 4].copy_from_slice(&c.to_le_bytes());
+                let c = [channel(r), channel(g), channel(b), 255];
+                rgba[4 * i..4 * i + 4].copy_from_slice(&c);
             }
             q = q.wrapping_add(d[0]);
             r = r.wrapping_add(d[1]);
