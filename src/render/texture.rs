@@ -138,7 +138,7 @@ impl MipLevel {
     pub(crate) fn texels(&self) -> Texels<'_> {
         Texels {
             texels: &self.texels,
-            stride: self.stride,
+            stride: self.stride as u32,
         }
     }
 }
@@ -148,7 +148,9 @@ impl MipLevel {
 #[derive(Clone, Copy)]
 pub(crate) struct Texels<'t> {
     texels: &'t [u64],
-    stride: usize,
+    /// Fits in `u32` (sides are at most `MAX_TEXTURE_SIDE`); as a `u32`, the
+    /// index arithmetic below cannot overflow and needs one bounds check.
+    stride: u32,
 }
 
 impl Texels<'_> {
@@ -162,7 +164,7 @@ impl Texels<'_> {
         let w11 = (ax * ay + 128) >> 8;
         let (w01, w10) = (ax - w11, ay - w11);
         let w00 = 256 + w11 - ax - ay;
-        let s = self.stride;
+        let s = self.stride as usize;
         let i0 = (py >> 16) as usize * s + (px >> 16) as usize;
         // One bounds check for the 2×2 block.
         let block = &self.texels[i0..i0 + s + 2];
