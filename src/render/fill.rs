@@ -132,14 +132,18 @@ pub(super) fn textured(
         let texel = uv.map(|t| [t.x * tw + 0.5, (1.0 - t.y) * th + 0.5]);
         let w = [a.w_inv, b.w_inv, c.w_inv];
         let (w_lo, w_hi) = (w[0].min(w[1]).min(w[2]), w[0].max(w[1]).max(w[2]));
-        let extent = texel
-            .iter()
-            .flat_map(|t| {
-                texel
-                    .iter()
-                    .map(move |s| (t[0] - s[0]).abs().max((t[1] - s[1]).abs()))
-            })
-            .fold(0.0f32, f32::max);
+        // The triangle's largest texel extent along x or y (over its edges).
+        let span = |i: usize, j: usize| {
+            let (dx, dy) = ((texel[i][0] - texel[j][0]).abs(), (texel[i][1] - texel[j][1]).abs());
+            if dx > dy {
+                dx
+            } else {
+                dy
+            }
+        };
+        let (e01, e12, e20) = (span(0, 1), span(1, 2), span(2, 0));
+        let extent = if e01 > e12 { e01 } else { e12 };
+        let extent = if extent > e20 { extent } else { e20 };
         let grey = [a, b, c].iter().all(|v| {
             let l = light(v);
             l[0] == l[1] && l[1] == l[2]
