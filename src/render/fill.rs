@@ -134,7 +134,10 @@ pub(super) fn textured(
         let (w_lo, w_hi) = (w[0].min(w[1]).min(w[2]), w[0].max(w[1]).max(w[2]));
         // The triangle's largest texel extent along x or y (over its edges).
         let span = |i: usize, j: usize| {
-            let (dx, dy) = ((texel[i][0] - texel[j][0]).abs(), (texel[i][1] - texel[j][1]).abs());
+            let (dx, dy) = (
+                (texel[i][0] - texel[j][0]).abs(),
+                (texel[i][1] - texel[j][1]).abs(),
+            );
             if dx > dy {
                 dx
             } else {

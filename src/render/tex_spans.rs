@@ -211,7 +211,7 @@ fn perspective<const L: usize, K: Light<L>>(
     if n <= TEX_PIECE {
         // One piece (most spans): no chunking.
         let last = n.saturating_sub(1);
-        let end = texel_at(last);
+        let end = if last == 0 { start } else { texel_at(last) };
         let inv = INV_STEPS[last];
         (w.x, w.y) = start;
         d.x = round_i32((end.0 - start.0) as f32 * inv);
