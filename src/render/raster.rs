@@ -120,17 +120,15 @@ pub(crate) fn round_i32(v: f32) -> i32 {
     (v as f64 + 6_755_399_441_055_744.0).to_bits() as i32
 }
 
-/// A value clamped to `[lo, hi]`, NaN to `lo`.
+/// A value clamped to `[lo, hi]` (for `lo ≤ hi`), NaN to `lo`; written as
+/// two selects that compile to `maxss` and `minss`.
 #[inline(always)]
 pub(crate) fn clamp_or_lo(v: f32, lo: f32, hi: f32) -> f32 {
-    if v >= lo {
-        if v > hi {
-            hi
-        } else {
-            v
-        }
+    let v = if v > lo { v } else { lo };
+    if v < hi {
+        v
     } else {
-        lo
+        hi
     }
 }
 
@@ -266,8 +264,9 @@ fn walk(t: &mut Target<'_>, r: &Rows, mut span: impl FnMut(&mut [u8], &mut [u32]
             } else {
                 (long.column(), short.column())
             };
-            let xs = l.clamp(0, width) as usize;
-            let xe = rr.clamp(0, width) as usize;
+            // (max/min rather than clamp: no min ≤ max assertion per span)
+            let xs = l.max(0).min(width) as usize;
+            let xe = rr.max(0).min(width) as usize;
             if xs < xe {
                 let y = row as usize;
                 let dirty = &mut t.dirty[y];

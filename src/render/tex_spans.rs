@@ -183,7 +183,8 @@ const INV_STEPS: [f32; TEX_PIECE + 1] = {
 };
 
 /// Draws a perspective-correct span from its starting state `w` (texel
-/// position to be set per piece) and steps `d`.
+/// position to be set per piece), steps `d`, and the `f32` attributes
+/// (x/w, y/w, 1/w) at its first pixel with their change per pixel.
 #[inline(always)]
 fn perspective<const L: usize, K: Light<L>>(
     tex: &MipLevel,
@@ -192,8 +193,7 @@ fn perspective<const L: usize, K: Light<L>>(
     epoch: u32,
     mut w: Walk<L>,
     mut d: Walk<L>,
-    f: [f32; 3],
-    df: [f32; 3],
+    (f, df): ([f32; 3], [f32; 3]),
 ) {
     let n = depth.len();
     let (max_x, max_y) = (tex.width() as f32, tex.height() as f32);
@@ -268,7 +268,7 @@ impl MixedShader<2, 3> for PerspectiveSpan<'_, Grey> {
             y: 0,
             l: [d[1]],
         };
-        perspective::<1, Grey>(self.0, rgba, depth, epoch, w, d, f, df);
+        perspective::<1, Grey>(self.0, rgba, depth, epoch, w, d, (f, df));
     }
 }
 
@@ -302,6 +302,6 @@ impl MixedShader<4, 3> for PerspectiveSpan<'_, Rgb> {
             y: 0,
             l: [d[1], d[2], d[3]],
         };
-        perspective::<3, Rgb>(self.0, rgba, depth, epoch, w, d, f, df);
+        perspective::<3, Rgb>(self.0, rgba, depth, epoch, w, d, (f, df));
     }
 }
