@@ -28,8 +28,8 @@ pub(super) fn tagged(q: i32, epoch: u32) -> u32 {
 
 /// A 16.16 channel as a byte (in range by construction).
 #[inline(always)]
-fn channel(v: i32) -> u32 {
-    (v >> 16) as u32 & 0xff
+fn channel(v: i32) -> u8 {
+    (v >> 16) as u8
 }
 
 /// Per-vertex colour interpolated: Gouraud shading. Attributes: q, then red,
@@ -46,12 +46,14 @@ impl FixedShader<4> for GouraudSpan {
     #[inline(always)]
     fn span(&self, rgba: &mut [u8], depth: &mut [u32], epoch: u32, s: [i32; 4], d: [i32; 4]) {
         let [mut q, mut r, mut g, mut b] = s;
-        for (px, z_old) in rgba.chunks_exact_mut(4).zip(depth.iter_mut()) {
+        let n = depth.len();
+        let rgba = &mut rgba[..4 * n];
+        for i in 0..n {
             let z = tagged(q, epoch);
-            if z > *z_old {
-                *z_old = z;
-                let c = channel(r) | channel(g) << 8 | channel(b) << 16 | 0xff00_0000;
-                px.copy_from_slice(&c.to_le_bytes());
+            if z > depth[i] {
+                depth[i] = z;
+                let c = [channel(r), channel(g), channel(b), 255];
+                rgba[4 * i..4 * i + 4].copy_from_slice(&c);
             }
             q = q.wrapping_add(d[0]);
             r = r.wrapping_add(d[1]);
