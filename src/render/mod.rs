@@ -10,11 +10,11 @@
 //! - Filled triangles use our own scanline rasterizer ([`raster`]: pixel-centre
 //!   edge rule, epoch-tagged 24-bit depth buffer, attributes set up once per
 //!   triangle as fixed-point planes; the per-mode passes are in `fill`, the
-//!   span loops in `spans`). Textures are mip-mapped with a level per
-//!   triangle, filtered bilinearly, and interpolated perspective-correctly
-//!   except where the triangle's depth varies too little for it to matter
-//!   (sub-texel error). Wireframes
-//!   and overlays use Wu's anti-aliased lines ([`line`]) that can be depth
+//!   span loops in `spans` and `tex_spans`). Textures are mip-mapped with a
+//!   level per triangle, filtered bilinearly, and interpolated
+//!   perspective-correctly (exact every 16 pixels of a span) except where the
+//!   triangle's depth varies too little for it to matter (sub-texel error).
+//!   Wireframes and overlays use Wu's anti-aliased lines ([`line`]) that can be depth
 //!   tested. tiny-skia was considered and not used: it has no depth buffer and
 //!   no per-vertex colour, so it cannot do Gouraud or hidden surfaces, its
 //!   anti-aliased triangle fills leave seams between neighbours, and it
