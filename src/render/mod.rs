@@ -47,6 +47,7 @@ pub mod light;
 mod line;
 pub mod overlay;
 mod raster;
+mod raster_math;
 mod spans;
 pub mod testface;
 mod tex_spans;
