@@ -67,6 +67,14 @@ struct Walk<const L: usize> {
     l: [i32; L],
 }
 
+impl<const L: usize> Walk<L> {
+    /// Depth and light from the fixed-point planes; the texel position is
+    /// set per piece by the perspective span.
+    fn planes(q: i32, l: [i32; L]) -> Walk<L> {
+        Walk { q, x: 0, y: 0, l }
+    }
+}
+
 /// Draws the pixels of `rgba`/`depth` from `w` stepped by `d`, and leaves
 /// `w` at the pixel after the last. The padded texel position must stay from
 /// 0 up to but excluding the level's width and height plus one.
@@ -256,18 +264,7 @@ impl MixedShader<2, 3> for PerspectiveSpan<'_, Grey> {
         f: [f32; 3],
         df: [f32; 3],
     ) {
-        let w = Walk {
-            q: s[0],
-            x: 0,
-            y: 0,
-            l: [s[1]],
-        };
-        let d = Walk {
-            q: d[0],
-            x: 0,
-            y: 0,
-            l: [d[1]],
-        };
+        let (w, d) = (Walk::planes(s[0], [s[1]]), Walk::planes(d[0], [d[1]]));
         perspective::<1, Grey>(self.0, rgba, depth, epoch, w, d, (f, df));
     }
 }
@@ -290,18 +287,10 @@ impl MixedShader<4, 3> for PerspectiveSpan<'_, Rgb> {
         f: [f32; 3],
         df: [f32; 3],
     ) {
-        let w = Walk {
-            q: s[0],
-            x: 0,
-            y: 0,
-            l: [s[1], s[2], s[3]],
-        };
-        let d = Walk {
-            q: d[0],
-            x: 0,
-            y: 0,
-            l: [d[1], d[2], d[3]],
-        };
+        let (w, d) = (
+            Walk::planes(s[0], [s[1], s[2], s[3]]),
+            Walk::planes(d[0], [d[1], d[2], d[3]]),
+        );
         perspective::<3, Rgb>(self.0, rgba, depth, epoch, w, d, (f, df));
     }
 }
