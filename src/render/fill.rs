@@ -29,21 +29,56 @@ pub(super) fn fetch<'a>(
     }
 }
 
-#[inline(always)]
-fn screen(a: &ScreenVertex, b: &ScreenVertex, c: &ScreenVertex) -> [[f32; 2]; 3] {
-    [[a.x, a.y], [b.x, b.y], [c.x, c.y]]
+/// A triangle that passed the index and facing checks.
+struct Drawn<'a> {
+    tri: &'a [u32; 3],
+    v: [&'a ScreenVertex; 3],
+    /// Screen positions of the three vertices.
+    p: [[f32; 2]; 3],
+    /// Twice the signed screen area; negative for front faces.
+    area2: f32,
+}
+
+impl Drawn<'_> {
+    fn front(&self) -> bool {
+        self.area2 < 0.0
+    }
+
+    /// The lit colour (or light factor) of `v` for the side on screen.
+    fn light(&self, v: &ScreenVertex) -> [f32; 3] {
+        if self.front() {
+            v.front
+        } else {
+            v.back
+        }
+    }
+}
+
+/// The triangles to draw: indices below `n` (`verts.len()` or fewer), back
+/// faces dropped when `cull` — the one place the facing rule lives.
+fn drawn<'a>(
+    tris: &'a [[u32; 3]],
+    verts: &'a [ScreenVertex],
+    n: usize,
+    cull: bool,
+) -> impl Iterator<Item = Drawn<'a>> {
+    tris.iter().filter_map(move |tri| {
+        let v = fetch(verts, n, tri)?;
+        let p = v.map(|s| [s.x, s.y]);
+        let d = Drawn {
+            tri,
+            v,
+            p,
+            area2: screen_area2(p),
+        };
+        (!cull || d.front()).then_some(d)
+    })
 }
 
 /// Depth only, for the wireframe mode's hidden lines.
 pub(super) fn depth(t: &mut Target<'_>, tris: &[[u32; 3]], verts: &[ScreenVertex], cull: bool) {
-    for tri in tris {
-        if let Some([a, b, c]) = fetch(verts, verts.len(), tri) {
-            let p = screen(a, b, c);
-            if cull && screen_area2(p) >= 0.0 {
-                continue;
-            }
-            raster::triangle_fixed(t, p, [[a.q], [b.q], [c.q]], &DepthSpan);
-        }
+    for d in drawn(tris, verts, verts.len(), cull) {
+        raster::triangle_fixed(t, d.p, d.v.map(|v| [v.q]), &DepthSpan);
     }
 }
 
@@ -56,40 +91,27 @@ pub(super) fn flat(
     lighting: &Lighting,
     material: &Material,
 ) {
-    for tri in tris {
-        if let Some([a, b, c]) = fetch(verts, verts.len(), tri) {
-            let p = screen(a, b, c);
-            let front = screen_area2(p) < 0.0;
-            if cull && !front {
-                continue;
-            }
-            let nrm = (b.view - a.view)
-                .cross(c.view - a.view)
-                .normalize_or(Vec3::Z);
-            let nrm = if front { nrm } else { -nrm };
-            let c3 = super::to_rgb8(lighting.shade(nrm, material));
-            let shader = FlatSpan([c3[0], c3[1], c3[2], 255]);
-            raster::triangle_fixed(t, p, [[a.q], [b.q], [c.q]], &shader);
-        }
+    for d in drawn(tris, verts, verts.len(), cull) {
+        let [a, b, c] = d.v;
+        let nrm = (b.view - a.view)
+            .cross(c.view - a.view)
+            .normalize_or(Vec3::Z);
+        let nrm = if d.front() { nrm } else { -nrm };
+        let c3 = super::to_rgb8(lighting.shade(nrm, material));
+        let shader = FlatSpan([c3[0], c3[1], c3[2], 255]);
+        raster::triangle_fixed(t, d.p, d.v.map(|v| [v.q]), &shader);
     }
 }
 
 /// Per-vertex colours interpolated (the vertices' lit colours, 0–255).
 pub(super) fn gouraud(t: &mut Target<'_>, tris: &[[u32; 3]], verts: &[ScreenVertex], cull: bool) {
-    for tri in tris {
-        if let Some([a, b, c]) = fetch(verts, verts.len(), tri) {
-            let p = screen(a, b, c);
-            let front = screen_area2(p) < 0.0;
-            if cull && !front {
-                continue;
-            }
-            let attr = [a, b, c].map(|v| {
-                let c = if front { v.front } else { v.back };
-                // +½ so that the span's truncation rounds.
-                [v.q, c[0] + 0.5, c[1] + 0.5, c[2] + 0.5]
-            });
-            raster::triangle_fixed(t, p, attr, &GouraudSpan);
-        }
+    for d in drawn(tris, verts, verts.len(), cull) {
+        let attr = d.v.map(|v| {
+            let c = d.light(v);
+            // +½ so that the span's truncation rounds.
+            [v.q, c[0] + 0.5, c[1] + 0.5, c[2] + 0.5]
+        });
+        raster::triangle_fixed(t, d.p, attr, &GouraudSpan);
     }
 }
 
@@ -112,21 +134,13 @@ pub(super) fn textured(
 ) {
     let n = verts.len().min(uvs.len());
     let (tw0, th0) = (tex.width() as f32, tex.height() as f32);
-    for tri in tris {
-        let Some([a, b, c]) = fetch(verts, n, tri) else {
-            continue;
-        };
-        let p = screen(a, b, c);
-        let area2 = screen_area2(p);
-        let front = area2 < 0.0;
-        if cull && !front {
-            continue;
-        }
-        let uv = tri.map(|i| uvs[i as usize]);
+    for d in drawn(tris, verts, n, cull) {
+        let (p, [a, b, c]) = (d.p, d.v);
+        let uv = d.tri.map(|i| uvs[i as usize]);
         let uv_area2 = (uv[1] - uv[0]).perp_dot(uv[2] - uv[0]) * tw0 * th0;
-        let level = &tex.levels()[tex.level_for(uv_area2.abs(), area2.abs())];
+        let level = &tex.levels()[tex.level_for(uv_area2.abs(), d.area2.abs())];
         let (tw, th) = (level.width() as f32, level.height() as f32);
-        let light = |v: &ScreenVertex| if front { v.front } else { v.back };
+        let light = |v: &ScreenVertex| d.light(v);
         // Padded texel positions on this level (1 = first texel centre, y
         // down; see `Texels::sample`).
         let texel = uv.map(|t| [t.x * tw + 0.5, (1.0 - t.y) * th + 0.5]);
