@@ -6,8 +6,36 @@ use crate::render::spans::{FlatSpan, GouraudSpan};
 use crate::render::tex_spans::{PerspectiveSpan, Rgb};
 use crate::render::texture::Texture;
 
-fn target(w: usize, h: usize) -> (Vec<u8>, Vec<u32>, Vec<[u32; 2]>) {
-    (vec![0; w * h * 4], vec![0; w * h], vec![[u32::MAX, 0]; h])
+/// A cleared `w × h` frame's buffers.
+struct Buffers {
+    rgba: Vec<u8>,
+    depth: Vec<u32>,
+    dirty: Vec<[u32; 2]>,
+    width: usize,
+    height: usize,
+}
+
+impl Buffers {
+    fn new(width: usize, height: usize) -> Buffers {
+        Buffers {
+            rgba: vec![0; width * height * 4],
+            depth: vec![0; width * height],
+            dirty: vec![[u32::MAX, 0]; height],
+            width,
+            height,
+        }
+    }
+
+    fn target(&mut self) -> Target<'_> {
+        Target {
+            rgba: &mut self.rgba,
+            depth: &mut self.depth,
+            dirty: &mut self.dirty,
+            epoch: 1 << 24,
+            width: self.width,
+            height: self.height,
+        }
+    }
 }
 
 #[test]
@@ -26,29 +54,22 @@ fn shared_edges_cover_every_pixel_exactly_once() {
             }
         }
     }
-    let (mut rgba, mut depth, mut dirty) = target(16, 16);
-    let mut t = Target {
-        rgba: &mut rgba,
-        depth: &mut depth,
-        dirty: &mut dirty,
-        epoch: 1 << 24,
-        width: 16,
-        height: 16,
-    };
+    let mut bufs = Buffers::new(16, 16);
+    let mut t = bufs.target();
     let a = [2.3, 1.7];
     let b = [13.6, 2.2];
     let c = [12.9, 14.4];
     let d = [1.1, 13.5];
     triangle_fixed(&mut t, [a, b, c], [[0.0]; 3], &Count);
     triangle_fixed(&mut t, [a, c, d], [[0.0]; 3], &Count);
-    assert!(rgba.chunks_exact(4).all(|p| p[0] <= 1), "overlap");
-    let covered = rgba.chunks_exact(4).filter(|p| p[0] == 1).count();
+    assert!(bufs.rgba.chunks_exact(4).all(|p| p[0] <= 1), "overlap");
+    let covered = bufs.rgba.chunks_exact(4).filter(|p| p[0] == 1).count();
     // Area of the quad by the shoelace formula is about 137 pixels.
     assert!((125..=150).contains(&covered), "{covered}");
     // The quad's middle is covered: no crack along the diagonal.
     for y in 4..12 {
         for x in 4..12 {
-            assert_eq!(rgba[(y * 16 + x) * 4], 1, "hole at {x},{y}");
+            assert_eq!(bufs.rgba[(y * 16 + x) * 4], 1, "hole at {x},{y}");
         }
     }
 }
@@ -57,15 +78,8 @@ fn shared_edges_cover_every_pixel_exactly_once() {
 fn textured_spans_sample_one_texel_textures_and_wild_coordinates() {
     let tex = Texture::solid([200, 100, 50, 255]);
     for uv in [0.5, -1e30, 1e30, f32::NAN] {
-        let (mut rgba, mut depth, mut dirty) = target(8, 8);
-        let mut t = Target {
-            rgba: &mut rgba,
-            depth: &mut depth,
-            dirty: &mut dirty,
-            epoch: 1 << 24,
-            width: 8,
-            height: 8,
-        };
+        let mut bufs = Buffers::new(8, 8);
+        let mut t = bufs.target();
         let tri = [[0.0, 0.0], [8.0, 0.0], [0.0, 8.0]];
         let full = 255.0;
         let a = [[100.0, full, full, full]; 3];
@@ -77,22 +91,15 @@ fn textured_spans_sample_one_texel_textures_and_wild_coordinates() {
             persp,
             &PerspectiveSpan(&tex.levels()[0], Rgb),
         );
-        assert_eq!(&rgba[0..4], &[199, 99, 49, 255], "uv {uv}");
+        assert_eq!(&bufs.rgba[0..4], &[199, 99, 49, 255], "uv {uv}");
     }
 }
 
 #[test]
 fn nearer_triangle_wins_whatever_the_order() {
     for order in [false, true] {
-        let (mut rgba, mut depth, mut dirty) = target(8, 8);
-        let mut t = Target {
-            rgba: &mut rgba,
-            depth: &mut depth,
-            dirty: &mut dirty,
-            epoch: 1 << 24,
-            width: 8,
-            height: 8,
-        };
+        let mut bufs = Buffers::new(8, 8);
+        let mut t = bufs.target();
         let tri = [[0.0, 0.0], [8.0, 0.0], [0.0, 8.0]];
         let near = FlatSpan([255, 0, 0, 255]);
         let far = FlatSpan([0, 0, 255, 255]);
@@ -103,23 +110,16 @@ fn nearer_triangle_wins_whatever_the_order() {
             triangle_fixed(&mut t, tri, [[1.0]; 3], &far);
             triangle_fixed(&mut t, tri, [[2.0]; 3], &near);
         }
-        assert_eq!(&rgba[0..4], &[255, 0, 0, 255]);
+        assert_eq!(&bufs.rgba[0..4], &[255, 0, 0, 255]);
     }
 }
 
 /// Draws one Gouraud triangle into a fresh target and returns the pixels.
 fn gouraud(w: usize, h: usize, p: [[f32; 2]; 3], attr: [[f32; 4]; 3]) -> Vec<u8> {
-    let (mut rgba, mut depth, mut dirty) = target(w, h);
-    let mut t = Target {
-        rgba: &mut rgba,
-        depth: &mut depth,
-        dirty: &mut dirty,
-        epoch: 1 << 24,
-        width: w,
-        height: h,
-    };
+    let mut bufs = Buffers::new(w, h);
+    let mut t = bufs.target();
     triangle_fixed(&mut t, p, attr, &GouraudSpan);
-    rgba
+    bufs.rgba
 }
 
 #[test]

@@ -145,6 +145,9 @@ fn sender_loop(mut sock: TcpStream, room: String, rooms: Rooms, writers: usize) 
             continue;
         };
         let share = socks.len().div_ceil(writers).max(1);
+        // Scoped threads per frame: one spawn per extra writer, ≈ 30 µs a
+        // frame against ≈ 10 ms of writes at 2000 receivers (< 0.05 µs of
+        // the CPU per message the floor reports).
         std::thread::scope(|s| {
             let mut chunks = socks.chunks_mut(share);
             let first = chunks.next();
