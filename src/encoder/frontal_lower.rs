@@ -221,6 +221,35 @@ pub(super) fn upper_head(c: &Ctx, fr: &Frame, out: &mut Found) {
                     .fold(f32::MIN, f32::max)
                     - 0.04;
                 let lobe_u = ext(v1 - 0.04) - 0.06;
+                // The bulge test starts where the ear already stands well out
+                // of the outline; its rim goes on higher, curving in, often
+                // with hair between it and the temple. Walk up the rim: in
+                // each row the outermost skin beyond the outline, never
+                // outside the row below's rim (an ear top is convex) and
+                // within 0.05 inside it. At most a quarter of the ear's length
+                // (≈ 1 pupil distance, Farkas 1994) higher: blond hair passes
+                // the skin test and would carry the walk up along its edge.
+                let is_skin = |u: f32, v: f32| {
+                    let q = fr.img(side * u, v);
+                    c.skin.at(q[0].round() as isize, q[1].round() as isize)
+                };
+                let (mut rim, mut v_top) = (top_u + 0.04, v0);
+                let mut v = v0 - px;
+                while v > v0 - 0.25 {
+                    let lo = base(v) + 0.02;
+                    let mut u = rim + px;
+                    while u > lo && !is_skin(u, v) {
+                        u -= px;
+                    }
+                    if u <= lo || rim - u > 0.05 {
+                        break;
+                    }
+                    rim = u;
+                    v_top = v;
+                    v -= px;
+                }
+                let top_u = top_u.min(rim);
+                let v0 = v_top;
                 out.insert(top_id, (fr.img(side * top_u, v0), 0.45));
                 out.insert(lobe_id, (fr.img(side * lobe_u, v1), 0.4));
             }
