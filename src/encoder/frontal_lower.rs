@@ -77,6 +77,10 @@ const HAIR_MEANS: [(FeatureId, [f32; 2]); 4] = [
     (f(11, 4), [0.0, -1.67]),
 ];
 
+/// Largest distance (pupil distances) of a hairline or skull-top measurement
+/// from its mean position that is still trusted (see [`upper_head`]).
+const HAIR_GATE: f32 = 0.15;
+
 pub(super) fn upper_head(c: &Ctx, fr: &Frame, out: &mut Found) {
     let px = fr.px();
     // Forehead brightness just above the brows: light-brown hair passes the
@@ -148,11 +152,19 @@ pub(super) fn upper_head(c: &Ctx, fr: &Frame, out: &mut Found) {
     // The hairline and skull top are measured with much scatter (fringes,
     // blond hair that passes the skin test, big hair): each is averaged with
     // equal weight with its mean position in the face frame, a shape prior as
-    // in a point distribution model.
+    // in a point distribution model. A measurement farther than
+    // `HAIR_GATE` from the mean is taken for a failure (the people's own
+    // spread about the means is ≈ 0.1) and the mean stands alone.
     for (id, mean) in HAIR_MEANS {
-        if let Some((p, _)) = out.get_mut(&id) {
+        if let Some((p, conf)) = out.get_mut(&id) {
+            let m = fr.uv(*p);
             let q = fr.img(mean[0], mean[1]);
-            *p = [0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])];
+            if (m[0] - mean[0]).hypot(m[1] - mean[1]) < HAIR_GATE {
+                *p = [0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])];
+            } else {
+                *p = q;
+                *conf = conf.min(0.2);
+            }
         }
     }
     // Ears: where the outer skin extent bulges beyond the line from the temple
