@@ -5,8 +5,11 @@
 //! column and then followed column by column (its height may change by at most
 //! a pixel per column, so it cannot jump to hair or to the eye), inward and
 //! outward, until its contrast fades below a fraction of the seed's for a
-//! sustained stretch (a fifth of the seed's contrast: the README's brow ends
-//! are where the thin tail has all but faded). The tail may fall well below
+//! sustained stretch. Outward the contrast is against the skin above and
+//! below, down to a fifth of the seed's (the README's tail end is where the
+//! thin tail has all but faded); inward it is against the skin above only
+//! (below the brow head lies the shadowed eye socket), and the head ends
+//! where that falls under three quarters of the seed's. The tail may fall well below
 //! the seed, and beyond the outer eye corner the skin sample below the ridge
 //! may go down to the eye line. The ends of the track are the inner and outer
 //! brow ends; the top (4.3/4.4) is the upper brow edge just outside the pupil
@@ -22,6 +25,12 @@ use super::frontal::{f, Ctx, Found, Frame};
 const INNER_END: [f32; 2] = [-0.257, -0.25];
 const OUTER_END: [f32; 2] = [0.42, -0.14];
 
+/// The inner track ends where the contrast against the skin above falls
+/// under this fraction of the seed's: the brow head's dark hair ends there
+/// (the contrast keeps a plateau along the brow and halves within ≈ 0.06
+/// pupil distances beyond the templates' inner end).
+const INNER_KEEP: f32 = 0.75;
+
 /// Ridge contrast at frame (u, v): the darker of skin above and below, minus the
 /// ridge; `floor` keeps the lower sample above the eye.
 fn ridge(c: &Ctx, fr: &Frame, u: f32, v: f32, floor: f32) -> f32 {
@@ -32,36 +41,44 @@ fn ridge(c: &Ctx, fr: &Frame, u: f32, v: f32, floor: f32) -> f32 {
     s(u, v - 0.14).min(s(u, (v + 0.1).min(floor))) - s(u, v)
 }
 
-/// One track step: the best of v−px, v, v+px in column u.
-fn step(c: &Ctx, fr: &Frame, u: f32, v: f32, floor: f32) -> (f32, f32) {
-    let px = fr.px();
+/// Contrast of frame (u, v) against the skin above it only: toward the nose
+/// the skin below the brow head is the shadowed eye socket, so the two-sided
+/// [`ridge`] fades there while the brow still goes on.
+fn upper_contrast(c: &Ctx, fr: &Frame, u: f32, v: f32) -> f32 {
+    let s = |u: f32, v: f32| {
+        let q = fr.img(u, v);
+        c.blur.sample(q[0], q[1])
+    };
+    s(u, v - 0.14) - s(u, v)
+}
+
+/// One track step: the best of v−px, v, v+px in column u by `contrast`.
+fn step(px: f32, u: f32, v: f32, contrast: &impl Fn(f32, f32) -> f32) -> (f32, f32) {
     [v - px, v, v + px]
         .into_iter()
-        .map(|vv| (vv, ridge(c, fr, u, vv, floor)))
+        .map(|vv| (vv, contrast(u, vv)))
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .unwrap_or((v, 0.0))
 }
 
 /// Follows the ridge from (u0, v0) in direction `dir` (±1 in u) for at most
-/// `len`; returns the visited (u, v, contrast) and the index of the last
-/// column still clearly on the brow.
+/// `len`, by `contrast(u, v)`; returns the visited (u, v, contrast) and the
+/// index of the last column still clearly on the brow (contrast ≥ `keep`).
 fn follow(
-    c: &Ctx,
-    fr: &Frame,
+    px: f32,
     start: (f32, f32),
     dir: f32,
     len: f32,
     keep: f32,
-    floor: impl Fn(f32) -> f32,
+    contrast: impl Fn(f32, f32) -> f32,
 ) -> (Vec<(f32, f32, f32)>, usize) {
-    let px = fr.px();
     let (mut u, mut v) = start;
     let mut track = Vec::new();
     let mut last = 0;
     let mut gap = 0.0;
     while (u - start.0).abs() < len {
         u += dir * px;
-        let (nv, s) = step(c, fr, u, v, floor(u));
+        let (nv, s) = step(px, u, v, &contrast);
         // A brow rises by well under 0.15 pupil distances from its seed; its
         // tail falls by up to about 0.25 (4.3 to 4.5: ≈ 0.23, Farkas 1994 ex–os).
         v = nv.clamp(start.1 - 0.15, start.1 + 0.25);
@@ -113,11 +130,20 @@ pub(super) fn brows(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], out: &mut F
         let keep = 0.2 * seed.2.max(1.0);
         // Inward stops short of the midline; outward up to 0.75 pupil distances.
         let inward_len = (seed.0.abs() - 0.04).max(0.05);
-        let (inner_track, i_in) =
-            follow(c, fr, (seed.0, seed.1), -out_dir, inward_len, keep, floor);
+        let keep_in = INNER_KEEP * upper_contrast(c, fr, seed.0, seed.1).max(1.0);
+        let (inner_track, i_in) = follow(
+            px,
+            (seed.0, seed.1),
+            -out_dir,
+            inward_len,
+            keep_in,
+            |u, v| upper_contrast(c, fr, u, v),
+        );
         let outward_len = 0.75 - (seed.0 - pu[0]) * out_dir;
         let (outer_track, i_out) =
-            follow(c, fr, (seed.0, seed.1), out_dir, outward_len, keep, floor);
+            follow(px, (seed.0, seed.1), out_dir, outward_len, keep, |u, v| {
+                ridge(c, fr, u, v, floor(u))
+            });
         let conf = (seed.2 / 40.0).clamp(0.15, 0.75);
         let inner = inner_track
             .get(i_in)
