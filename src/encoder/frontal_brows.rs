@@ -52,9 +52,10 @@ fn upper_contrast(c: &Ctx, fr: &Frame, u: f32, v: f32) -> f32 {
     s(u, v - 0.14) - s(u, v)
 }
 
-/// One track step: the best of v−px, v, v+px in column u by `contrast`.
+/// One track step: the best of v−px … v+2px in column u by `contrast` (a brow
+/// tail may fall steeply at its end).
 fn step(px: f32, u: f32, v: f32, contrast: &impl Fn(f32, f32) -> f32) -> (f32, f32) {
-    [v - px, v, v + px]
+    [v - px, v, v + px, v + 2.0 * px]
         .into_iter()
         .map(|vv| (vv, contrast(u, vv)))
         .max_by(|a, b| a.1.total_cmp(&b.1))
