@@ -12,6 +12,35 @@ use super::segment::Mask;
 const LI_GN: f32 = 0.6;
 const LI_GN_SPREAD: f32 = 0.15;
 
+/// The step detector finds the middle of the chin's soft lower edge; the
+/// outline (the templates' chin bottom) is near its dark end. Going down from
+/// `v_step`, the first row whose brightness has fallen by
+/// [`CHIN_EDGE_FRACTION`] of the way from the chin's brightest row (0.12
+/// above) to the shadow's darkest (0.15 below).
+fn chin_outline(c: &Ctx, fr: &Frame, v_step: f32) -> f32 {
+    let px = fr.px();
+    let row = |v: f32| fr.row_mean(&c.blur, v, -0.12, 0.12);
+    let rows = |lo: f32, hi: f32| {
+        (0..)
+            .map(move |k| lo + k as f32 * px)
+            .take_while(move |v| *v <= hi)
+    };
+    let bright = rows(v_step - 0.12, v_step)
+        .map(row)
+        .fold(f32::MIN, f32::max);
+    let dark = rows(v_step, v_step + 0.15)
+        .map(row)
+        .fold(f32::MAX, f32::min);
+    let threshold = bright - CHIN_EDGE_FRACTION * (bright - dark);
+    rows(v_step, v_step + 0.15)
+        .find(|&v| row(v) <= threshold)
+        .unwrap_or(v_step)
+}
+
+/// See [`chin_outline`]; the templates' chin bottom lies at 0.7–0.94 of the
+/// drop (0.9 for most people).
+const CHIN_EDGE_FRACTION: f32 = 0.8;
+
 pub(super) fn chin_and_jaw(c: &Ctx, fr: &Frame, vm: f32, face: &Mask, out: &mut Found) {
     let px = fr.px();
     let v82 = out.get(&f(8, 2)).map(|p| fr.uv(p.0)[1]).unwrap_or(vm + 0.2);
@@ -27,11 +56,14 @@ pub(super) fn chin_and_jaw(c: &Ctx, fr: &Frame, vm: f32, face: &Mask, out: &mut 
         step(v) * (-0.5 * z * z).exp()
     });
     let conf = (step(v21) / 25.0).clamp(0.2, 0.8);
-    out.insert(f(2, 1), (fr.img(0.0, v21), conf));
+    // The chin boss (2.10) is placed from the step's row (the middle of the
+    // soft edge), the chin bottom on the outline below it.
     out.insert(
         f(2, 10),
         (fr.img(0.0, v82 + 0.62 * (v21 - v82)), conf * 0.7),
     );
+    let v21 = chin_outline(c, fr, v21);
+    out.insert(f(2, 1), (fr.img(0.0, v21), conf));
     // Face side at a frame row: first non-face pixel going outward from the axis.
     let side_u = |v: f32, side: f32| -> f32 {
         let mut u = 0.2;
