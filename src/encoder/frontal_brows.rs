@@ -6,7 +6,7 @@
 //! a pixel per column, so it cannot jump to hair or to the eye), inward and
 //! outward, until its contrast fades below a fraction of the seed's for a
 //! sustained stretch. Outward the contrast is against the skin above and
-//! below, down to a fifth of the seed's (the README's tail end is where the
+//! below, down to a tenth of the seed's (the README's tail end is where the
 //! thin tail has all but faded); inward it is against the skin above only
 //! (below the brow head lies the shadowed eye socket), and the head ends
 //! where that falls under three quarters of the seed's. The tail may fall well below
@@ -128,7 +128,7 @@ pub(super) fn brows(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], out: &mut F
             }
             k += 2.0 * px;
         }
-        let keep = 0.2 * seed.2.max(1.0);
+        let keep = 0.1 * seed.2.max(1.0);
         // Inward stops short of the midline; outward up to 0.75 pupil distances.
         let inward_len = (seed.0.abs() - 0.04).max(0.05);
         let keep_in = INNER_KEEP * upper_contrast(c, fr, seed.0, seed.1).max(1.0);
