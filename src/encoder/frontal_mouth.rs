@@ -178,7 +178,8 @@ fn lip_borders(c: &Ctx, fr: &Frame, vm: f32, mw: f32, prof: &[(f32, f32)], out: 
 /// through the pupils' midpoint), but with the head a little turned or the face
 /// a little asymmetric the lower face's midline runs through the middle of the
 /// mouth instead: the mouth and chin midline points are moved sideways to the
-/// mouth corners' midpoint (their heights stay as measured).
+/// mouth corners' midpoint (their heights stay as measured), and with them
+/// the chin corners placed beside the chin bottom.
 pub(super) fn centre_lower_midline(fr: &Frame, out: &mut Found) {
     let (Some(a), Some(b)) = (out.get(&f(8, 3)), out.get(&f(8, 4))) else {
         return;
@@ -198,6 +199,8 @@ pub(super) fn centre_lower_midline(fr: &Frame, out: &mut Found) {
         f(8, 10),
         f(2, 1),
         f(2, 10),
+        f(2, 11),
+        f(2, 12),
     ] {
         if let Some((p, _)) = out.get_mut(&id) {
             p[0] += shift[0];
