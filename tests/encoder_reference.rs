@@ -215,6 +215,6 @@ fn london_set_normalised_mean_error() {
     }
     // Regression bounds well above the measured values (see BENCHMARKS.md);
     // a broken pipeline (missing points count 1.0) fails them.
-    assert!(nf < 0.07, "frontal NME {nf}");
+    assert!(nf < 0.06, "frontal NME {nf}");
     assert!(np < 0.045, "profile NME {np}");
 }
