@@ -25,6 +25,11 @@ use super::frontal::{f, Ctx, Found, Frame};
 const INNER_END: [f32; 2] = [-0.257, -0.25];
 const OUTER_END: [f32; 2] = [0.42, -0.14];
 
+/// Weight of the measured brow end against its mean position. Chosen
+/// leave-one-out (means from 11 people, the 12th scored): 0.5 / 0.6 / 0.7 give
+/// 0.047 / 0.045 / 0.045 over the four ends, both halves of the set best at 0.6.
+const MEASURED_WEIGHT: f32 = 0.6;
+
 /// The inner track ends where the contrast against the skin above falls
 /// under this fraction of the seed's: the brow head's dark hair ends there
 /// (the contrast keeps a plateau along the brow and halves within ≈ 0.06
@@ -190,11 +195,14 @@ pub(super) fn brows(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], out: &mut F
             (f(4, 2), f(4, 4), f(4, 6))
         };
         // The brow ends are where the ridge fades, which a tracker finds with
-        // much scatter; each is averaged with equal weight with its mean
-        // position from the pupil (a shape prior, as in a point distribution
-        // model).
+        // much scatter; each is averaged with its mean position from the
+        // pupil, the measurement weighted 0.6 (a shape prior, as in a point
+        // distribution model).
         let prior = |du: f32, dv: f32| (pu[0] + out_dir * du, pu[1] + dv);
-        let blend = |m: (f32, f32), p: (f32, f32)| (0.5 * (m.0 + p.0), 0.5 * (m.1 + p.1));
+        let blend = |m: (f32, f32), p: (f32, f32)| {
+            let w = MEASURED_WEIGHT;
+            (w * m.0 + (1.0 - w) * p.0, w * m.1 + (1.0 - w) * p.1)
+        };
         let inner = blend(inner, prior(INNER_END[0], INNER_END[1]));
         let outer = blend(outer, prior(OUTER_END[0], OUTER_END[1]));
         out.insert(inner_id, (fr.img(inner.0, inner.1), conf));
