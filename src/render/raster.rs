@@ -47,9 +47,20 @@ pub(crate) trait FixedShader<const N: usize> {
 /// A [`FixedShader`] that also takes `M` `f32` attributes: their values at
 /// the span's first pixel and their change per pixel, as the plane gives
 /// them (not range-checked: the shader clamps what it derives from them).
+///
+/// A span's work that depends only on its length and its `f32` attributes
+/// (such as perspective divisions) goes in [`MixedShader::prepare`]: the
+/// rasterizer prepares a batch of rows before drawing them, so the CPU
+/// overlaps those independent computations instead of waiting for each
+/// before its row's pixels.
 pub(crate) trait MixedShader<const N: usize, const M: usize> {
     const SCALE: [f32; N];
+    /// What `prepare` hands to `span`.
+    type Prep: Copy + Default;
     fn range(&self) -> [(f32, f32); N];
+    /// The set-up of a span of `n` pixels whose `f32` attributes start at
+    /// `f` and change by `df` per pixel.
+    fn prepare(&self, n: usize, f: [f32; M], df: [f32; M]) -> Self::Prep;
     #[allow(clippy::too_many_arguments)]
     fn span(
         &self,
@@ -58,6 +69,7 @@ pub(crate) trait MixedShader<const N: usize, const M: usize> {
         epoch: u32,
         start: [i32; N],
         step: [i32; N],
+        prep: Self::Prep,
         f: [f32; M],
         df: [f32; M],
     );
@@ -68,11 +80,15 @@ struct NoFloats<'s, S>(&'s S);
 
 impl<const N: usize, S: FixedShader<N>> MixedShader<N, 0> for NoFloats<'_, S> {
     const SCALE: [f32; N] = S::SCALE;
+    type Prep = ();
 
     #[inline(always)]
     fn range(&self) -> [(f32, f32); N] {
         self.0.range()
     }
+
+    #[inline(always)]
+    fn prepare(&self, _: usize, _: [f32; 0], _: [f32; 0]) {}
 
     #[inline(always)]
     fn span(
@@ -82,6 +98,7 @@ impl<const N: usize, S: FixedShader<N>> MixedShader<N, 0> for NoFloats<'_, S> {
         e: u32,
         s: [i32; N],
         d: [i32; N],
+        _: (),
         _: [f32; 0],
         _: [f32; 0],
     ) {
@@ -201,11 +218,28 @@ fn rows(p: [[f32; 2]; 3], height: usize) -> Option<Rows> {
     })
 }
 
-/// Calls `span(rgba, depth, row, first_column)` for every non-empty span of
-/// the triangle within the target, top to bottom, and marks it dirty.
+impl Target<'_> {
+    /// The colour and depth pixels of row `row`, columns `xs..xe` (within the
+    /// target), marked dirty.
+    #[inline(always)]
+    fn span_mut(&mut self, row: i32, xs: usize, xe: usize) -> (&mut [u8], &mut [u32]) {
+        let y = row as usize;
+        let dirty = &mut self.dirty[y];
+        dirty[0] = dirty[0].min(xs as u32);
+        dirty[1] = dirty[1].max(xe as u32);
+        let base = y * self.width;
+        (
+            &mut self.rgba[(base + xs) * 4..(base + xe) * 4],
+            &mut self.depth[base + xs..base + xe],
+        )
+    }
+}
+
+/// Calls `span(row, first_column, end_column)` for every non-empty span of
+/// the triangle within `width` columns, top to bottom.
 #[inline(always)]
-fn walk(t: &mut Target<'_>, r: &Rows, mut span: impl FnMut(&mut [u8], &mut [u32], i32, usize)) {
-    let width = t.width as i64;
+fn extents(r: &Rows, width: usize, mut span: impl FnMut(i32, usize, usize)) {
+    let width = width as i64;
     let long_slope = (r.bot[0] - r.top[0]) / (r.bot[1] - r.top[1]);
     let mid_left = r.mid[0] < r.top[0] + (r.mid[1] - r.top[1]) * long_slope;
     let mut long = Edge::new(r.top, r.bot, r.start);
@@ -227,23 +261,26 @@ fn walk(t: &mut Target<'_>, r: &Rows, mut span: impl FnMut(&mut [u8], &mut [u32]
             let xs = l.max(0).min(width) as usize;
             let xe = rr.max(0).min(width) as usize;
             if xs < xe {
-                let y = row as usize;
-                let dirty = &mut t.dirty[y];
-                dirty[0] = dirty[0].min(xs as u32);
-                dirty[1] = dirty[1].max(xe as u32);
-                let base = y * t.width;
-                span(
-                    &mut t.rgba[(base + xs) * 4..(base + xe) * 4],
-                    &mut t.depth[base + xs..base + xe],
-                    row,
-                    xs,
-                );
+                span(row, xs, xe);
             }
             short.x += short.step;
             long.x += long.step;
         }
     }
 }
+
+/// Calls `span(rgba, depth, row, first_column)` for every non-empty span of
+/// the triangle within the target, top to bottom, and marks it dirty.
+#[inline(always)]
+fn walk(t: &mut Target<'_>, r: &Rows, mut span: impl FnMut(&mut [u8], &mut [u32], i32, usize)) {
+    extents(r, t.width, |row, xs, xe| {
+        let (rgba, depth) = t.span_mut(row, xs, xe);
+        span(rgba, depth, row, xs);
+    });
+}
+
+/// Rows whose [`MixedShader::prepare`] runs before any of them is drawn.
+const BATCH: usize = 16;
 
 /// Attribute planes a(x, y) = c + dx·(x − ax) + dy·(y − ay) over integer
 /// pixel coordinates (the pixel centre of column x is x + 0.5), anchored at a
@@ -352,18 +389,48 @@ pub(crate) fn triangle_mixed<const N: usize, const M: usize, S: MixedShader<N, M
         base[k] = round_i32(pl.c[k] * S::SCALE[k]);
         dyf[k] = round_i32(pl.dy[k] * S::SCALE[k]);
     }
-    if trusted {
+    let start_at = |fx: i32, fy: i32| {
+        let mut start = [0i32; N];
+        for k in 0..N {
+            start[k] = base[k]
+                .wrapping_add(step[k].wrapping_mul(fx))
+                .wrapping_add(dyf[k].wrapping_mul(fy));
+        }
+        start
+    };
+    if trusted && M == 0 {
         walk(t, &r, |rgba, depth, row, xs| {
             let (fx, fy) = (xs as i32 - pl.ax, row - pl.ay);
-            let mut start = [0i32; N];
-            for k in 0..N {
-                start[k] = base[k]
-                    .wrapping_add(step[k].wrapping_mul(fx))
-                    .wrapping_add(dyf[k].wrapping_mul(fy));
-            }
             let f = at(fx as f32, fy as f32);
-            shader.span(rgba, depth, epoch, start, step, f, fl.dx);
+            let prep = shader.prepare(depth.len(), f, fl.dx);
+            shader.span(rgba, depth, epoch, start_at(fx, fy), step, prep, f, fl.dx);
         });
+    } else if trusted {
+        // Up to BATCH rows: extents first, then every row's preparation,
+        // then every row's pixels.
+        let mut rows = [(0i32, 0usize, 0usize); BATCH];
+        let mut count = 0;
+        let draw = |t: &mut Target<'_>, rows: &[(i32, usize, usize)]| {
+            let mut preps = [(S::Prep::default(), [0.0f32; M]); BATCH];
+            for (p, &(row, xs, xe)) in preps.iter_mut().zip(rows) {
+                let f = at((xs as i32 - pl.ax) as f32, (row - pl.ay) as f32);
+                *p = (shader.prepare(xe - xs, f, fl.dx), f);
+            }
+            for (&(prep, f), &(row, xs, xe)) in preps.iter().zip(rows) {
+                let start = start_at(xs as i32 - pl.ax, row - pl.ay);
+                let (rgba, depth) = t.span_mut(row, xs, xe);
+                shader.span(rgba, depth, epoch, start, step, prep, f, fl.dx);
+            }
+        };
+        extents(&r, t.width, |row, xs, xe| {
+            rows[count] = (row, xs, xe);
+            count += 1;
+            if count == BATCH {
+                draw(t, &rows);
+                count = 0;
+            }
+        });
+        draw(t, &rows[..count]);
     } else {
         // Values clamped at both ends of each span, stepped between them.
         walk(t, &r, |rgba, depth, row, xs| {
@@ -385,7 +452,9 @@ pub(crate) fn triangle_mixed<const N: usize, const M: usize, S: MixedShader<N, M
                 start[k] = round_i32(s * S::SCALE[k]);
                 step[k] = d as i32;
             }
-            shader.span(rgba, depth, epoch, start, step, at(fx, fy), fl.dx);
+            let f = at(fx, fy);
+            let prep = shader.prepare(depth.len(), f, fl.dx);
+            shader.span(rgba, depth, epoch, start, step, prep, f, fl.dx);
         });
     }
 }

@@ -190,9 +190,79 @@ const INV_STEPS: [f32; TEX_PIECE + 1] = {
     t
 };
 
+/// The texel position (16.16) of the pixel `k` steps into a span whose x/w,
+/// y/w, 1/w start at `f` and change by `df` per pixel, clamped to the texel
+/// centres; stepping between two such positions stays within a fraction of
+/// a texel of them, inside the padding.
+#[inline(always)]
+fn texel_at(tex: &MipLevel, (f, df): ([f32; 3], [f32; 3]), k: usize) -> (i32, i32) {
+    let (max_x, max_y) = (tex.width() as f32, tex.height() as f32);
+    let k = k as f32;
+    let inv_w = 1.0 / (f[2] + df[2] * k);
+    let x = clamp_or_lo((f[0] + df[0] * k) * inv_w, 1.0, max_x);
+    let y = clamp_or_lo((f[1] + df[1] * k) * inv_w, 1.0, max_y);
+    (round_i32(x * FIX), round_i32(y * FIX))
+}
+
+/// The texel position and its step per pixel for a piece of `steps` steps
+/// from `start`.
+#[inline(always)]
+fn piece(start: (i32, i32), end: (i32, i32), steps: usize) -> PieceSetup {
+    let inv = INV_STEPS[steps];
+    PieceSetup {
+        x: start.0,
+        y: start.1,
+        dx: round_i32((end.0 - start.0) as f32 * inv),
+        dy: round_i32((end.1 - start.1) as f32 * inv),
+        end_x: end.0,
+        end_y: end.1,
+    }
+}
+
+/// A perspective span's texel start and step over its first piece (all of
+/// it when it has at most [`TEX_PIECE`] pixels), prepared before the row is
+/// drawn.
+#[derive(Clone, Copy, Default)]
+pub(crate) struct PieceSetup {
+    x: i32,
+    y: i32,
+    dx: i32,
+    dy: i32,
+    /// The exact texel position the piece steps toward (the next piece's
+    /// start).
+    end_x: i32,
+    end_y: i32,
+}
+
+/// The steps of the piece of a span of `n` pixels that starts `k0` pixels in:
+/// to the next piece's first pixel, or to the span's last.
+#[inline(always)]
+fn piece_steps(n: usize, k0: usize) -> usize {
+    if k0 + TEX_PIECE < n {
+        TEX_PIECE
+    } else {
+        n - 1 - k0
+    }
+}
+
+/// The [`PieceSetup`] of a span of `n` (≥ 1) pixels.
+#[inline(always)]
+fn prepare(tex: &MipLevel, n: usize, fs: ([f32; 3], [f32; 3])) -> PieceSetup {
+    let steps = piece_steps(n.max(1), 0);
+    let start = texel_at(tex, fs, 0);
+    let end = if steps == 0 {
+        start
+    } else {
+        texel_at(tex, fs, steps)
+    };
+    piece(start, end, steps)
+}
+
 /// Draws a perspective-correct span from its starting state `w` (texel
-/// position to be set per piece), steps `d`, and the `f32` attributes
-/// (x/w, y/w, 1/w) at its first pixel with their change per pixel.
+/// position to be set per piece), steps `d`, its prepared first piece, and
+/// the `f32` attributes (x/w, y/w, 1/w) at its first pixel with their change
+/// per pixel.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn perspective<const L: usize, K: Light<L>>(
     tex: &MipLevel,
@@ -201,56 +271,52 @@ fn perspective<const L: usize, K: Light<L>>(
     epoch: u32,
     mut w: Walk<L>,
     mut d: Walk<L>,
-    (f, df): ([f32; 3], [f32; 3]),
+    first: PieceSetup,
+    fs: ([f32; 3], [f32; 3]),
 ) {
     let n = depth.len();
-    let (max_x, max_y) = (tex.width() as f32, tex.height() as f32);
-    // Texel position (16.16) of the pixel `k` steps into the span, clamped
-    // to the texel centres; stepping between two such positions stays
-    // within a fraction of a texel of them, inside the padding.
-    let texel_at = |k: usize| {
-        let k = k as f32;
-        let inv_w = 1.0 / (f[2] + df[2] * k);
-        let x = clamp_or_lo((f[0] + df[0] * k) * inv_w, 1.0, max_x);
-        let y = clamp_or_lo((f[1] + df[1] * k) * inv_w, 1.0, max_y);
-        (round_i32(x * FIX), round_i32(y * FIX))
+    let set = |w: &mut Walk<L>, d: &mut Walk<L>, p: PieceSetup| {
+        (w.x, w.y, d.x, d.y) = (p.x, p.y, p.dx, p.dy);
     };
-    let mut start = texel_at(0);
+    set(&mut w, &mut d, first);
     if n <= TEX_PIECE {
-        // One piece (most spans): no chunking.
-        let last = n.saturating_sub(1);
-        let end = if last == 0 { start } else { texel_at(last) };
-        let inv = INV_STEPS[last];
-        (w.x, w.y) = start;
-        d.x = round_i32((end.0 - start.0) as f32 * inv);
-        d.y = round_i32((end.1 - start.1) as f32 * inv);
+        // One piece (most spans).
         pixels::<L, K>(tex, rgba, depth, epoch, &mut w, &d);
         return;
     }
+    // Each next piece's end is divided out before this piece's pixels, so
+    // the division overlaps them.
+    let mut end = (first.end_x, first.end_y);
     let mut k0 = 0;
     let pieces = rgba
         .chunks_mut(4 * TEX_PIECE)
         .zip(depth.chunks_mut(TEX_PIECE));
     for (rgba, depth) in pieces {
-        let m = depth.len();
-        // Step to the next piece's first pixel, or to this span's last.
-        let steps = if k0 + m < n { m } else { m - 1 };
-        let end = texel_at(k0 + steps);
-        let inv = INV_STEPS[steps];
-        (w.x, w.y) = start;
-        d.x = round_i32((end.0 - start.0) as f32 * inv);
-        d.y = round_i32((end.1 - start.1) as f32 * inv);
+        let next = k0 + depth.len();
+        let next_piece = (next < n).then(|| {
+            let steps = piece_steps(n, next);
+            piece(end, texel_at(tex, fs, next + steps), steps)
+        });
         pixels::<L, K>(tex, rgba, depth, epoch, &mut w, &d);
-        start = end;
-        k0 += m;
+        if let Some(p) = next_piece {
+            set(&mut w, &mut d, p);
+            end = (p.end_x, p.end_y);
+        }
+        k0 = next;
     }
 }
 
 impl MixedShader<2, 3> for PerspectiveSpan<'_, Grey> {
     const SCALE: [f32; 2] = [DEPTH_SCALE, FIX];
+    type Prep = PieceSetup;
 
     fn range(&self) -> [(f32, f32); 2] {
         [DEPTH_RANGE, LIGHT_RANGE]
+    }
+
+    #[inline(always)]
+    fn prepare(&self, n: usize, f: [f32; 3], df: [f32; 3]) -> PieceSetup {
+        prepare(self.0, n, (f, df))
     }
 
     #[inline(always)]
@@ -261,19 +327,26 @@ impl MixedShader<2, 3> for PerspectiveSpan<'_, Grey> {
         epoch: u32,
         s: [i32; 2],
         d: [i32; 2],
+        prep: PieceSetup,
         f: [f32; 3],
         df: [f32; 3],
     ) {
         let (w, d) = (Walk::planes(s[0], [s[1]]), Walk::planes(d[0], [d[1]]));
-        perspective::<1, Grey>(self.0, rgba, depth, epoch, w, d, (f, df));
+        perspective::<1, Grey>(self.0, rgba, depth, epoch, w, d, prep, (f, df));
     }
 }
 
 impl MixedShader<4, 3> for PerspectiveSpan<'_, Rgb> {
     const SCALE: [f32; 4] = [DEPTH_SCALE, FIX, FIX, FIX];
+    type Prep = PieceSetup;
 
     fn range(&self) -> [(f32, f32); 4] {
         [DEPTH_RANGE, LIGHT_RANGE, LIGHT_RANGE, LIGHT_RANGE]
+    }
+
+    #[inline(always)]
+    fn prepare(&self, n: usize, f: [f32; 3], df: [f32; 3]) -> PieceSetup {
+        prepare(self.0, n, (f, df))
     }
 
     #[inline(always)]
@@ -284,6 +357,7 @@ impl MixedShader<4, 3> for PerspectiveSpan<'_, Rgb> {
         epoch: u32,
         s: [i32; 4],
         d: [i32; 4],
+        prep: PieceSetup,
         f: [f32; 3],
         df: [f32; 3],
     ) {
@@ -291,6 +365,6 @@ impl MixedShader<4, 3> for PerspectiveSpan<'_, Rgb> {
             Walk::planes(s[0], [s[1], s[2], s[3]]),
             Walk::planes(d[0], [d[1], d[2], d[3]]),
         );
-        perspective::<3, Rgb>(self.0, rgba, depth, epoch, w, d, (f, df));
+        perspective::<3, Rgb>(self.0, rgba, depth, epoch, w, d, prep, (f, df));
     }
 }
