@@ -115,6 +115,23 @@ pub(super) fn gouraud(t: &mut Target<'_>, tris: &[[u32; 3]], verts: &[ScreenVert
     }
 }
 
+/// The square of the scale factor ρ of OpenGL's level of detail (GL 4.6
+/// §8.14.1, eq. 8.7): the longer of a pixel's footprint in level-0 texels
+/// along screen x and along screen y, from the triangle's affine texel
+/// gradients (`area2` its doubled signed screen area). Taking the longer
+/// axis (rather than the square root of the area ratio) keeps a stretched
+/// footprint from aliasing along its long axis.
+fn footprint2(p: [[f32; 2]; 3], texel: [Vec2; 3], area2: f32) -> f32 {
+    let (e1, e2) = (texel[1] - texel[0], texel[2] - texel[0]);
+    let (s1x, s1y) = (p[1][0] - p[0][0], p[1][1] - p[0][1]);
+    let (s2x, s2y) = (p[2][0] - p[0][0], p[2][1] - p[0][1]);
+    let inv = 1.0 / area2;
+    // d(texel)/dx and d(texel)/dy of the plane through the three vertices.
+    let ddx = (e1 * s2y - e2 * s1y) * inv;
+    let ddy = (e2 * s1x - e1 * s2x) * inv;
+    ddx.length_squared().max(ddy.length_squared())
+}
+
 /// Largest affine texture error accepted, texels: a triangle whose texel
 /// extent × relative change of 1/w stays below 4× this is drawn with
 /// screen-linear texture coordinates (the error of linear interpolation is
@@ -137,8 +154,8 @@ pub(super) fn textured(
     for d in drawn(tris, verts, n, cull) {
         let (p, [a, b, c]) = (d.p, d.v);
         let uv = d.tri.map(|i| uvs[i as usize]);
-        let uv_area2 = (uv[1] - uv[0]).perp_dot(uv[2] - uv[0]) * tw0 * th0;
-        let level = &tex.levels()[tex.level_for(uv_area2.abs(), d.area2.abs())];
+        let rho2 = footprint2(p, uv.map(|t| Vec2::new(t.x * tw0, t.y * th0)), d.area2);
+        let level = &tex.levels()[tex.level_for(rho2)];
         let (tw, th) = (level.width() as f32, level.height() as f32);
         let light = |v: &ScreenVertex| d.light(v);
         // Padded texel positions on this level (1 = first texel centre, y
@@ -197,5 +214,28 @@ pub(super) fn textured(
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::footprint2;
+    use glam::Vec2;
+
+    #[test]
+    fn the_footprint_is_the_longer_screen_axis_in_texels() {
+        // A pixel spans 3 texels along screen x and 1 along screen y: ρ = 3
+        // (the area ratio alone would say √3).
+        let p = [[0.0, 0.0], [10.0, 0.0], [0.0, 10.0]];
+        let texel = [Vec2::ZERO, Vec2::new(30.0, 0.0), Vec2::new(0.0, 10.0)];
+        let area2 = super::screen_area2(p);
+        assert!((footprint2(p, texel, area2) - 9.0).abs() < 1e-4);
+        // Rotating the texture under the triangle does not change it.
+        let rot = |v: Vec2| Vec2::new(v.y, -v.x);
+        assert!((footprint2(p, texel.map(rot), area2) - 9.0).abs() < 1e-4);
+        // Mirrored (back-facing) winding gives the same footprint.
+        let q = [p[0], p[2], p[1]];
+        let flipped = [texel[0], texel[2], texel[1]];
+        assert!((footprint2(q, flipped, super::screen_area2(q)) - 9.0).abs() < 1e-4);
     }
 }

@@ -15,10 +15,10 @@ pub const MAX_TEXTURE_SIDE: u32 = 8192;
 /// An RGBA8 texture with its mip-map chain: level 0 is the image, each next
 /// level half the size (rounded up) by 2×2 box filtering, down to 1×1.
 ///
-/// The textured mode picks a level per triangle from its texel-to-pixel
-/// ratio (see [`Texture::level_for`]): a 512² photo drawn over a face 120
-/// pixels wide otherwise samples texels scattered over the whole image, which
-/// both aliases and misses the cache.
+/// The textured mode picks a level per triangle from how many texels a
+/// pixel spans (see [`Texture::level_for`]): a 512² photo drawn over a face
+/// 120 pixels wide otherwise samples texels scattered over the whole image,
+/// which both aliases and misses the cache.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Texture {
     levels: Vec<MipLevel>,
@@ -249,12 +249,12 @@ impl Texture {
         &self.levels
     }
 
-    /// The mip level for a triangle that covers `texel_area` texels of level 0
-    /// on `pixel_area` pixels: the level nearest to log₂ of the texel-to-pixel
-    /// ratio ρ = √(texel_area / pixel_area) (as OpenGL's nearest-mipmap
-    /// selection), so each pixel spans about one texel of it.
-    pub fn level_for(&self, texel_area: f32, pixel_area: f32) -> usize {
-        let rho2 = texel_area / pixel_area;
+    /// The mip level for pixels whose footprint is ρ texels of level 0 long
+    /// (`rho2` = ρ², see the textured pass for how ρ is found): the level
+    /// nearest to λ = log₂ ρ, as OpenGL's nearest-mipmap selection (GL 4.6
+    /// §8.14.1), so each pixel spans about one texel of it. Non-finite or
+    /// zero ρ² picks level 0 or the last level, never panics.
+    pub fn level_for(&self, rho2: f32) -> usize {
         let mut level = 0;
         // ρ ≥ √2·2^L  ⇔  ρ² ≥ 2·4^L.
         let mut threshold = 2.0f32;
@@ -345,14 +345,14 @@ mod tests {
     fn level_selection_follows_the_texel_to_pixel_ratio() {
         let t = Texture::from_rgba(512, 512, &[128; 512 * 512 * 4]).unwrap();
         assert_eq!(t.levels().len(), 10);
-        assert_eq!(t.level_for(100.0, 100.0), 0); // 1 texel per pixel
-        assert_eq!(t.level_for(190.0, 100.0), 0); // ρ ≈ 1.38
-        assert_eq!(t.level_for(400.0, 100.0), 1); // ρ = 2
-        assert_eq!(t.level_for(1600.0, 100.0), 2); // ρ = 4
-        assert_eq!(t.level_for(1.0e12, 1.0), 9); // clamped to the last
-        assert_eq!(t.level_for(1.0, 0.0), 9); // a zero-area triangle
-        assert_eq!(t.level_for(f32::NAN, 1.0), 0);
-        assert_eq!(Texture::solid([1, 2, 3, 4]).level_for(1e6, 1.0), 0);
+        assert_eq!(t.level_for(1.0), 0); // 1 texel per pixel
+        assert_eq!(t.level_for(1.9), 0); // ρ ≈ 1.38
+        assert_eq!(t.level_for(4.0), 1); // ρ = 2
+        assert_eq!(t.level_for(16.0), 2); // ρ = 4
+        assert_eq!(t.level_for(1.0e12), 9); // clamped to the last
+        assert_eq!(t.level_for(f32::INFINITY), 9);
+        assert_eq!(t.level_for(f32::NAN), 0);
+        assert_eq!(Texture::solid([1, 2, 3, 4]).level_for(1e6), 0);
     }
 
     #[test]
