@@ -205,7 +205,9 @@ fn rows(p: [[f32; 2]; 3], height: usize) -> Option<Rows> {
     }
     let height = height as i32;
     let start = first_centre(top[1]).max(0);
-    let mid_row = first_centre(mid[1]).clamp(start, height);
+    // (max/min, not clamp: `start` passes `height` for a triangle wholly
+    // below the frame, which the check below then drops)
+    let mid_row = first_centre(mid[1]).max(start).min(height);
     let end = first_centre(bot[1]).min(height);
     (start < end).then_some(Rows {
         top,

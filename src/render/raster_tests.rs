@@ -96,6 +96,31 @@ fn textured_spans_sample_one_texel_textures_and_wild_coordinates() {
 }
 
 #[test]
+fn triangles_partly_or_wholly_off_the_frame_are_clipped() {
+    let mut bufs = Buffers::new(8, 8);
+    let red = FlatSpan([255, 0, 0, 255]);
+    let off = [
+        [[0.0, 20.0], [8.0, 20.0], [0.0, 30.0]],    // wholly below
+        [[0.0, -30.0], [8.0, -30.0], [0.0, -20.0]], // wholly above
+        [[20.0, 0.0], [30.0, 0.0], [20.0, 8.0]],    // wholly right
+        [[-30.0, 0.0], [-20.0, 0.0], [-30.0, 8.0]], // wholly left
+    ];
+    for tri in off {
+        triangle_fixed(&mut bufs.target(), tri, [[1.0]; 3], &red);
+    }
+    assert!(bufs.rgba.iter().all(|&b| b == 0), "nothing drawn");
+    // Half of it below the frame: only the rows inside are drawn.
+    triangle_fixed(
+        &mut bufs.target(),
+        [[0.0, 4.0], [8.0, 4.0], [0.0, 40.0]],
+        [[1.0]; 3],
+        &red,
+    );
+    let rows: Vec<bool> = (0..8).map(|y| bufs.rgba[y * 32] == 255).collect();
+    assert_eq!(rows, [false, false, false, false, true, true, true, true]);
+}
+
+#[test]
 fn nearer_triangle_wins_whatever_the_order() {
     for order in [false, true] {
         let mut bufs = Buffers::new(8, 8);
