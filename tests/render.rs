@@ -147,6 +147,35 @@ fn every_mode_draws_the_face_in_the_middle() {
     }
 }
 
+#[test]
+fn a_face_larger_than_the_frame_or_beside_it_is_clipped_in_every_mode() {
+    // Zoomed in until the face overflows the frame on every side, and
+    // framed off-centre so that it lies partly or wholly outside.
+    let model = face();
+    let posed = pose(&model, None);
+    let mut r = Renderer::new(64, 48);
+    let (lo, hi) = model.bounds();
+    let size = (hi - lo).length();
+    for mode in RenderMode::ALL {
+        for (fill, shift) in [
+            (6.0, Vec3::ZERO),
+            (1.0, Vec3::Y * size),
+            (1.0, Vec3::X * -size),
+        ] {
+            let mut o = options(mode);
+            o.camera.fill = fill;
+            let mut framing = Framing::from_bounds(lo, hi);
+            framing.center += shift;
+            o.camera.framing = Some(framing);
+            let f = r.render(&model, &posed, &o);
+            let c = coverage(f, o.background);
+            if shift == Vec3::ZERO && mode != RenderMode::Wireframe {
+                assert!(c > 0.95, "{mode} zoomed in: coverage {c}");
+            }
+        }
+    }
+}
+
 fn view(model: &FaceModel, camera: &Camera, side: u32) -> ViewTransform {
     let (lo, hi) = model.bounds();
     ViewTransform::new(camera, Framing::from_bounds(lo, hi), side, side)
