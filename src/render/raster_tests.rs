@@ -195,3 +195,36 @@ fn slivers_with_steep_gradients_stay_in_range() {
         }
     }
 }
+
+#[test]
+fn random_triangles_anywhere_on_or_off_the_frame_never_panic() {
+    // Coordinates from far off every side to inside, every shader kind,
+    // including the batched perspective one with wild texture coordinates.
+    let mut seed = 0x9e37_79b9u32;
+    let mut next = move |lo: f32, hi: f32| {
+        seed ^= seed << 13;
+        seed ^= seed >> 17;
+        seed ^= seed << 5;
+        lo + (hi - lo) * (seed as f32 / u32::MAX as f32)
+    };
+    let tex = Texture::from_rgba(4, 4, &[90; 64]).unwrap();
+    let mut bufs = Buffers::new(24, 16);
+    for _ in 0..3000 {
+        let mut p = [[0.0f32; 2]; 3];
+        for v in &mut p {
+            *v = [next(-60.0, 84.0), next(-40.0, 56.0)];
+        }
+        let q = [next(0.0, 3.0), next(0.0, 3.0), next(0.0, 3.0)];
+        let mut t = bufs.target();
+        triangle_fixed(&mut t, p, q.map(|q| [q]), &FlatSpan([1, 2, 3, 255]));
+        let c = q.map(|q| [q, next(0.0, 255.0), next(0.0, 255.0), next(0.0, 255.0)]);
+        triangle_fixed(&mut t, p, c, &GouraudSpan);
+        let w = [next(0.1, 2.0), next(0.1, 2.0), next(0.1, 2.0)];
+        let persp = [0, 1, 2].map(|k| [next(-9.0, 9.0) * w[k], next(-9.0, 9.0) * w[k], w[k]]);
+        let l = q.map(|q| [q, 255.0, 128.0, 10.0]);
+        triangle_mixed(&mut t, p, l, persp, &PerspectiveSpan(&tex.levels()[0], Rgb));
+    }
+    // Something inside was drawn, and every dirty range lies in the frame.
+    assert!(bufs.rgba.iter().any(|&b| b != 0));
+    assert!(bufs.dirty.iter().all(|d| d[0] == u32::MAX || d[1] <= 24));
+}
