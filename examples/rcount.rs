@@ -1,7 +1,9 @@
 //! Dev tool: renders N frames of one mode of the procedural test head, for
 //! instruction counting under `valgrind --tool=callgrind`
 //! (`cargo run --release --example rcount -- SIZE FRAMES MODE [OUT.png]`;
-//! with OUT.png the last frame is saved). Not part of the product.
+//! with OUT.png the last frame is saved; with `MIMIC_ANCHOR_DATA=DIR` the
+//! render anchors' mesh is drawn instead, animated and framed as in
+//! `benches/render_anchor.rs`). Not part of the product.
 use mimic::render::*;
 fn main() {
     let a: Vec<String> = std::env::args().collect();
@@ -16,6 +18,20 @@ fn main() {
         eprintln!("usage: rcount SIZE FRAMES wireframe|flat|gouraud|textured");
         std::process::exit(2);
     };
+    if let Some(dir) = std::env::var_os("MIMIC_ANCHOR_DATA") {
+        let mut scene = anchor_mesh::AnchorScene::load(dir.as_ref()).expect("anchor data");
+        let (fill, _) = scene.fill_for_coverage(size, anchor_mesh::COVERAGE);
+        let mut o = scene.options(mode, fill);
+        let mut r = Renderer::new(size, size);
+        for f in 0..frames {
+            scene.animate(f, &mut o);
+            std::hint::black_box(r.render(&scene.model, &scene.posed, &o).rgba[0]);
+        }
+        if let Some(out) = a.get(4) {
+            r.frame().to_image().save(out).expect("writes the PNG");
+        }
+        return;
+    }
     let (model, posed) = testface::test_head(22, 20);
     // A 512² texture with per-texel grain, as in benches/render.rs.
     let mut rgba = Vec::with_capacity(512 * 512 * 4);

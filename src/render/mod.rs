@@ -12,7 +12,8 @@
 //!   triangle as fixed-point planes; the per-mode passes are in `fill`, the
 //!   span loops in `spans` and `tex_spans`). Textures are mip-mapped with a
 //!   level per triangle, filtered bilinearly, and interpolated
-//!   perspective-correctly (exact every 16 pixels of a span) except where the
+//!   perspective-correctly (exact every 16 pixels of a span, the divisions of
+//!   16 rows prepared before their pixels are drawn) except where the
 //!   triangle's depth varies too little for it to matter (sub-texel error).
 //!   Wireframes and overlays use Wu's anti-aliased lines ([`line`]) that can be depth
 //!   tested. tiny-skia was considered and not used: it has no depth buffer and
@@ -31,9 +32,12 @@
 //! - Frames are encoded by [`encode`]; JPEG by this crate's own baseline
 //!   encoder ([`jpeg`]), which codes the uniform background of a face frame
 //!   without colour conversion or DCT.
+//! - [`testface`] (a procedural head) and [`anchor_mesh`] (the render
+//!   anchors' mesh and workload) are fixtures for tests and benchmarks.
 //!
 //! This module does not pose faces (see `pose`) or decode model files.
 
+pub mod anchor_mesh;
 pub mod camera;
 pub mod encode;
 mod eyes;
