@@ -17,7 +17,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use mimic::render::anchor_mesh::{AnchorScene, COVERAGE};
-use mimic::render::{RenderMode, Renderer};
+use mimic::render::{FrameEncoder, ImageFormat, RenderMode, Renderer};
 use std::hint::black_box;
 use std::path::PathBuf;
 
@@ -56,6 +56,20 @@ fn bench_anchor(c: &mut Criterion) {
                 })
             });
         }
+        // A whole frame for a thin receiver: render, then JPEG q80 4:2:0.
+        let mut opts = scene.options(RenderMode::Gouraud, fill);
+        let mut renderer = Renderer::new(size, size);
+        let mut encoder = FrameEncoder::new();
+        let mut frame = 0u32;
+        group.bench_function(BenchmarkId::new("gouraud_jpeg_q80", size), |b| {
+            b.iter(|| {
+                frame = frame.wrapping_add(1);
+                scene.animate(frame, &mut opts);
+                let image = renderer.render(&scene.model, &scene.posed, &opts);
+                let jpeg = encoder.encode(image, ImageFormat::Jpeg { quality: 80 });
+                black_box(jpeg.expect("encodes").len())
+            })
+        });
     }
     group.finish();
 }
