@@ -18,6 +18,11 @@ use super::frontal::{f, scan, Ctx, Found, Frame};
 const STO_BELOW_SN: f32 = 0.35;
 const STO_SPREAD: f32 = 0.12;
 
+/// How far from the lip line's central level toward the cheek's the line may
+/// brighten and still count as the mouth (see [`mouth_corners`]; 0.35 / 0.5 /
+/// 0.7 score alike on the London set).
+const LINE_DARK: f32 = 0.5;
+
 /// Returns the frame v of the lip line.
 pub(super) fn mouth(c: &Ctx, fr: &Frame, v15: f32, out: &mut Found) -> f32 {
     let px = fr.px();
@@ -63,8 +68,11 @@ pub(super) fn mouth(c: &Ctx, fr: &Frame, v15: f32, out: &mut Found) -> f32 {
 /// Follows the dark valley of the lip line outward (the darkest of the rows
 /// ±1 px at each column) and ends the corner where the valley's contrast
 /// against the lips 0.06 pupil distances above and below drops under half of
-/// its contrast near the midline (the commissure is where the lips' dark line
-/// ends; the faint crease beyond it is not the mouth). Returns the corners'
+/// its contrast near the midline, or the line itself brightens past halfway
+/// from its central level to the cheek's (the commissure is where the lips'
+/// dark line ends; the crease beyond it has contrast against the skin around
+/// it, more than the line between the lips has against the lips, but it is
+/// not as dark). Returns the corners'
 /// |u| (image-right, -left).
 fn mouth_corners(c: &Ctx, fr: &Frame, vm: f32, conf: f32, out: &mut Found) -> [f32; 2] {
     let px = fr.px();
@@ -92,8 +100,24 @@ fn mouth_corners(c: &Ctx, fr: &Frame, vm: f32, conf: f32, out: &mut Found) -> [f
         let mut last = (0.25, vm);
         let mut found = false;
         let mut misses = 0;
+        // The line between the lips is dark in itself; a crease in the cheek
+        // beyond the commissure has contrast against the skin around it but
+        // is not as dark: the line must also stay darker than halfway from its
+        // central level to the cheek's.
+        let mut line: Vec<f32> = track
+            .iter()
+            .filter(|t| t.0 < 0.15)
+            .map(|t| sample(side * t.0, t.1))
+            .collect();
+        line.sort_by(f32::total_cmp);
+        let line_level = line.get(line.len() / 2).copied().unwrap_or(0.0);
+        let cheek = sample(side * 0.6, vm);
+        let dark_enough = |u: f32, v: f32| {
+            cheek - line_level < 10.0
+                || sample(side * u, v) < line_level + LINE_DARK * (cheek - line_level)
+        };
         for &(u, v, contrast) in &track {
-            if contrast > keep {
+            if contrast > keep && dark_enough(u, v) {
                 last = (u, v);
                 found = true;
                 misses = 0;
