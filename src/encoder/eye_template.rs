@@ -124,10 +124,11 @@ pub fn fit_lids(valley: &Plane, edges: &Plane, pupil: [f32; 2], r: f32, theta: f
     let outside_iris =
         |q: [f32; 2]| ((q[0] - pupil[0]).powi(2) + (q[1] - pupil[1]).powi(2)).sqrt() > 1.35 * r;
     let mut best = (f32::MAX, [0.0f32; 4], pupil);
-    for (ti, si) in (-3..=3).flat_map(|t| (0..3).map(move |s| (t, s))) {
+    for (ti, si) in (-3..=3).flat_map(|t| (0..4).map(move |s| (t, s))) {
         let t = ti as f32 * 0.2 * r;
         // The eye's corner line may sit below the pupil centre (the upper lid
-        // covers more of the iris than the lower one).
+        // covers more of the iris than the lower one), by up to 0.75 r (the
+        // inner corners lie lowest; 1.0 r is never chosen).
         let xe = at(pupil, t, si as f32 * 0.25 * r);
         for bi in 0..9 {
             let b = r * (1.7 + 0.2 * bi as f32);
