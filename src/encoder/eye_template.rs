@@ -3,7 +3,7 @@
 //! valley, and two parabolas of half-width b, heights a (upper) and c (lower)
 //! about the eye centre x_e at the eye-line angle θ, drawn to the lid lines.
 //! Energy = −(valley inside the iris) − (lid-line darkness and edges along both
-//! parabolas) + internal terms keeping x_e near x_c and b near 2.4 r (the
+//! parabolas) + internal terms keeping x_e near x_c and b near 2.6 r (the
 //! thesis' "width about 4 iris radii" for a half-open eye). Returns the corners,
 //! lid apexes and the pupil centre, in image coordinates.
 
