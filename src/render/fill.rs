@@ -132,11 +132,47 @@ fn footprint2(p: [[f32; 2]; 3], texel: [Vec2; 3], area2: f32) -> f32 {
     ddx.length_squared().max(ddy.length_squared())
 }
 
-/// Largest affine texture error accepted, texels: a triangle whose texel
-/// extent × relative change of 1/w stays below 4× this is drawn with
-/// screen-linear texture coordinates (the error of linear interpolation is
-/// at most ¼ of that product).
+/// Largest affine texture error accepted, texels: a triangle is drawn with
+/// screen-linear texture coordinates when that error provably stays below it.
+///
+/// At screen barycentrics μ, the perspective-correct texel coordinate is
+/// Σμᵢwᵢaᵢ / W (wᵢ = 1/w of vertex i, W = Σμᵢwᵢ) and the affine one Σμᵢaᵢ;
+/// their difference is the μ-weighted covariance of a and w over W, and
+/// cov = Σ_{i<j} μᵢμⱼ(aᵢ − aⱼ)(wᵢ − wⱼ). So the error is at most
+/// (range of a)(range of w)/4 / min w (a covariance is at most the product
+/// of the half-ranges), and at most max over edges |Δa||Δw| / 3 / min w
+/// (Σ_{i<j} μᵢμⱼ ≤ ⅓); the second is tighter when a and w change along
+/// different edges.
 const AFFINE_TEXEL_ERROR: f32 = 1.0 / 16.0;
+
+/// An upper bound, in texels, on how far screen-linear texture coordinates
+/// stray from perspective-correct ones anywhere in a triangle with these
+/// vertex texel positions and 1/w values (`w`, all positive): the smaller of
+/// the two bounds of [`AFFINE_TEXEL_ERROR`].
+fn affine_error_bound(texel: [[f32; 2]; 3], w: [f32; 3]) -> f32 {
+    let w_lo = w[0].min(w[1]).min(w[2]);
+    let w_hi = w[0].max(w[1]).max(w[2]);
+    // An edge's larger texel change, along x or y.
+    let edge = |i: usize, j: usize| {
+        let (dx, dy) = (
+            (texel[i][0] - texel[j][0]).abs(),
+            (texel[i][1] - texel[j][1]).abs(),
+        );
+        (if dx > dy { dx } else { dy }, (w[i] - w[j]).abs())
+    };
+    let (e01, e12, e20) = (edge(0, 1), edge(1, 2), edge(2, 0));
+    let max3 = |a: f32, b: f32, c: f32| {
+        let m = if a > b { a } else { b };
+        if m > c {
+            m
+        } else {
+            c
+        }
+    };
+    let extent = max3(e01.0, e12.0, e20.0);
+    let per_edge = max3(e01.0 * e01.1, e12.0 * e12.1, e20.0 * e20.1);
+    (extent * (w_hi - w_lo) * 0.25).min(per_edge * (1.0 / 3.0)) / w_lo
+}
 
 /// Texture × per-vertex light factors (0–256 per channel), perspective-correct
 /// where it matters, on the mip level each triangle's texel-to-pixel ratio
@@ -162,27 +198,11 @@ pub(super) fn textured(
         // down; see `Texels::sample`).
         let texel = uv.map(|t| [t.x * tw + 0.5, (1.0 - t.y) * th + 0.5]);
         let w = [a.w_inv, b.w_inv, c.w_inv];
-        let (w_lo, w_hi) = (w[0].min(w[1]).min(w[2]), w[0].max(w[1]).max(w[2]));
-        // The triangle's largest texel extent along x or y (over its edges).
-        let span = |i: usize, j: usize| {
-            let (dx, dy) = (
-                (texel[i][0] - texel[j][0]).abs(),
-                (texel[i][1] - texel[j][1]).abs(),
-            );
-            if dx > dy {
-                dx
-            } else {
-                dy
-            }
-        };
-        let (e01, e12, e20) = (span(0, 1), span(1, 2), span(2, 0));
-        let extent = if e01 > e12 { e01 } else { e12 };
-        let extent = if extent > e20 { extent } else { e20 };
         let grey = [a, b, c].iter().all(|v| {
             let l = light(v);
             l[0] == l[1] && l[1] == l[2]
         });
-        let affine = extent * (w_hi - w_lo) <= 4.0 * AFFINE_TEXEL_ERROR * w_lo;
+        let affine = affine_error_bound(texel, w) <= AFFINE_TEXEL_ERROR;
         let vs = [a, b, c];
         match (affine, grey) {
             (true, true) => {
@@ -219,8 +239,75 @@ pub(super) fn textured(
 
 #[cfg(test)]
 mod tests {
-    use super::footprint2;
+    use super::{affine_error_bound, footprint2};
     use glam::Vec2;
+
+    /// The largest gap between affine and perspective-correct texel
+    /// coordinates over a fine grid of screen barycentrics.
+    // (`c` picks the coordinate inside the per-vertex sums.)
+    #[allow(clippy::needless_range_loop)]
+    fn measured_affine_error(texel: [[f32; 2]; 3], w: [f32; 3]) -> f32 {
+        let mut worst = 0.0f32;
+        let n = 64;
+        for i in 0..=n {
+            for j in 0..=n - i {
+                let m = [
+                    i as f32 / n as f32,
+                    j as f32 / n as f32,
+                    (n - i - j) as f32 / n as f32,
+                ];
+                let big_w: f32 = (0..3).map(|k| m[k] * w[k]).sum();
+                for c in 0..2 {
+                    let exact: f32 = (0..3).map(|k| m[k] * w[k] * texel[k][c]).sum::<f32>() / big_w;
+                    let affine: f32 = (0..3).map(|k| m[k] * texel[k][c]).sum();
+                    worst = worst.max((exact - affine).abs());
+                }
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn the_affine_error_bound_holds_and_is_not_loose() {
+        let mut seed = 0x2545_f491u32;
+        let mut next = move |lo: f32, hi: f32| {
+            seed ^= seed << 13;
+            seed ^= seed >> 17;
+            seed ^= seed << 5;
+            lo + (hi - lo) * (seed as f32 / u32::MAX as f32)
+        };
+        for _ in 0..300 {
+            let texel = [0; 3].map(|_| [next(0.0, 300.0), next(0.0, 300.0)]);
+            let w = [0; 3].map(|_| next(0.5, 2.0));
+            let (bound, seen) = (
+                affine_error_bound(texel, w),
+                measured_affine_error(texel, w),
+            );
+            assert!(
+                seen <= bound * 1.001 + 1e-3,
+                "{texel:?} {w:?}: {seen} > {bound}"
+            );
+        }
+        // Texels and depth changing along the same edge: the bound is within
+        // a third of the worst error (which sits at that edge's middle).
+        let texel = [[0.0, 0.0], [40.0, 0.0], [0.0, 0.0]];
+        let w = [1.0, 1.1, 1.0];
+        let (bound, seen) = (
+            affine_error_bound(texel, w),
+            measured_affine_error(texel, w),
+        );
+        assert!(bound <= seen * 1.34, "{bound} vs {seen}");
+        // The third vertex halfway in texels and deeper: its two edges'
+        // terms cancel in part, and the per-edge bound (2/3) beats the
+        // range bound (1).
+        let texel = [[0.0, 0.0], [40.0, 0.0], [20.0, 0.0]];
+        let w = [1.0, 1.0, 1.1];
+        let (bound, seen) = (
+            affine_error_bound(texel, w),
+            measured_affine_error(texel, w),
+        );
+        assert!(bound < 0.7 && seen <= bound, "{bound} vs {seen}");
+    }
 
     #[test]
     fn the_footprint_is_the_longer_screen_axis_in_texels() {
