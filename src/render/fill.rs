@@ -269,13 +269,7 @@ mod tests {
 
     #[test]
     fn the_affine_error_bound_holds_and_is_not_loose() {
-        let mut seed = 0x2545_f491u32;
-        let mut next = move |lo: f32, hi: f32| {
-            seed ^= seed << 13;
-            seed ^= seed >> 17;
-            seed ^= seed << 5;
-            lo + (hi - lo) * (seed as f32 / u32::MAX as f32)
-        };
+        let mut next = crate::render::raster_math::test_uniform(0x2545_f491);
         for _ in 0..300 {
             let texel = [0; 3].map(|_| [next(0.0, 300.0), next(0.0, 300.0)]);
             let w = [0; 3].map(|_| next(0.5, 2.0));

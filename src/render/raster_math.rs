@@ -1,6 +1,7 @@
 //! Rounding and clamping helpers of the rasterizer and span shaders, written
 //! to compile to a few instructions on baseline x86-64 (no SSE4.1 rounding,
-//! no libm calls, no panicking casts). They do no rasterizing themselves.
+//! no libm calls, no panicking casts), and the random numbers of the render
+//! property tests. They do no rasterizing themselves.
 
 /// `x.ceil()` without a libm call (the crate builds for baseline x86-64,
 /// which has no SSE4.1 rounding instruction); exact for |x| < 2²³.
@@ -42,5 +43,17 @@ pub(crate) fn clamp_or_lo(v: f32, lo: f32, hi: f32) -> f32 {
         v
     } else {
         hi
+    }
+}
+
+/// Uniform `f32`s in `[lo, hi]` from a xorshift32 generator seeded with
+/// `seed` (non-zero): the render property tests' reproducible randomness.
+#[cfg(test)]
+pub(crate) fn test_uniform(mut seed: u32) -> impl FnMut(f32, f32) -> f32 {
+    move |lo, hi| {
+        seed ^= seed << 13;
+        seed ^= seed >> 17;
+        seed ^= seed << 5;
+        lo + (hi - lo) * (seed as f32 / u32::MAX as f32)
     }
 }

@@ -200,13 +200,7 @@ fn slivers_with_steep_gradients_stay_in_range() {
 fn random_triangles_anywhere_on_or_off_the_frame_never_panic() {
     // Coordinates from far off every side to inside, every shader kind,
     // including the batched perspective one with wild texture coordinates.
-    let mut seed = 0x9e37_79b9u32;
-    let mut next = move |lo: f32, hi: f32| {
-        seed ^= seed << 13;
-        seed ^= seed >> 17;
-        seed ^= seed << 5;
-        lo + (hi - lo) * (seed as f32 / u32::MAX as f32)
-    };
+    let mut next = crate::render::raster_math::test_uniform(0x9e37_79b9);
     let tex = Texture::from_rgba(4, 4, &[90; 64]).unwrap();
     let mut bufs = Buffers::new(24, 16);
     for _ in 0..3000 {
