@@ -188,7 +188,7 @@ pub(super) fn textured(
     let n = verts.len().min(uvs.len());
     let (tw0, th0) = (tex.width() as f32, tex.height() as f32);
     for d in drawn(tris, verts, n, cull) {
-        let (p, [a, b, c]) = (d.p, d.v);
+        let (p, vs) = (d.p, d.v);
         let uv = d.tri.map(|i| uvs[i as usize]);
         let rho2 = footprint2(p, uv.map(|t| Vec2::new(t.x * tw0, t.y * th0)), d.area2);
         let level = &tex.levels()[tex.level_for(rho2)];
@@ -197,13 +197,12 @@ pub(super) fn textured(
         // Padded texel positions on this level (1 = first texel centre, y
         // down; see `Texels::sample`).
         let texel = uv.map(|t| [t.x * tw + 0.5, (1.0 - t.y) * th + 0.5]);
-        let w = [a.w_inv, b.w_inv, c.w_inv];
-        let grey = [a, b, c].iter().all(|v| {
+        let w = vs.map(|v| v.w_inv);
+        let grey = vs.iter().all(|v| {
             let l = light(v);
             l[0] == l[1] && l[1] == l[2]
         });
         let affine = affine_error_bound(texel, w) <= AFFINE_TEXEL_ERROR;
-        let vs = [a, b, c];
         match (affine, grey) {
             (true, true) => {
                 let attr = [0, 1, 2].map(|k| [vs[k].q, texel[k][0], texel[k][1], light(vs[k])[0]]);
@@ -218,10 +217,7 @@ pub(super) fn textured(
             }
             (false, grey) => {
                 // Texel positions over w, and 1/w: linear in screen space.
-                let persp = [0, 1, 2].map(|k| {
-                    let w = vs[k].w_inv;
-                    [texel[k][0] * w, texel[k][1] * w, w]
-                });
+                let persp = [0, 1, 2].map(|k| [texel[k][0] * w[k], texel[k][1] * w[k], w[k]]);
                 if grey {
                     let attr = [0, 1, 2].map(|k| [vs[k].q, light(vs[k])[0]]);
                     raster::triangle_mixed(t, p, attr, persp, &PerspectiveSpan(level, Grey));

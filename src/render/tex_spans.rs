@@ -68,10 +68,27 @@ struct Walk<const L: usize> {
 }
 
 impl<const L: usize> Walk<L> {
-    /// Depth and light from the fixed-point planes; the texel position is
-    /// set per piece by the perspective span.
-    fn planes(q: i32, l: [i32; L]) -> Walk<L> {
-        Walk { q, x: 0, y: 0, l }
+    /// From an affine span's attributes: q, texel x, texel y, lights.
+    #[inline(always)]
+    fn affine(a: &[i32]) -> Walk<L> {
+        Walk {
+            q: a[0],
+            x: a[1],
+            y: a[2],
+            l: std::array::from_fn(|k| a[3 + k]),
+        }
+    }
+
+    /// From a perspective span's fixed-point attributes (q, lights); the
+    /// texel position is set per piece.
+    #[inline(always)]
+    fn planes(a: &[i32]) -> Walk<L> {
+        Walk {
+            q: a[0],
+            x: 0,
+            y: 0,
+            l: std::array::from_fn(|k| a[1 + k]),
+        }
     }
 }
 
@@ -117,58 +134,6 @@ pub(crate) struct AffineSpan<'t, K>(pub &'t MipLevel, pub K);
 fn texel_ranges(tex: &MipLevel) -> [(f32, f32); 2] {
     let (w, h) = (tex.width() as f32, tex.height() as f32);
     [(0.0, w + 1.0), (0.0, h + 1.0)]
-}
-
-impl FixedShader<4> for AffineSpan<'_, Grey> {
-    const SCALE: [f32; 4] = [DEPTH_SCALE, FIX, FIX, FIX];
-
-    fn range(&self) -> [(f32, f32); 4] {
-        let [x, y] = texel_ranges(self.0);
-        [DEPTH_RANGE, x, y, LIGHT_RANGE]
-    }
-
-    #[inline(always)]
-    fn span(&self, rgba: &mut [u8], depth: &mut [u32], epoch: u32, s: [i32; 4], d: [i32; 4]) {
-        let mut w = Walk {
-            q: s[0],
-            x: s[1],
-            y: s[2],
-            l: [s[3]],
-        };
-        let d = Walk {
-            q: d[0],
-            x: d[1],
-            y: d[2],
-            l: [d[3]],
-        };
-        pixels::<1, Grey>(self.0, rgba, depth, epoch, &mut w, &d);
-    }
-}
-
-impl FixedShader<6> for AffineSpan<'_, Rgb> {
-    const SCALE: [f32; 6] = [DEPTH_SCALE, FIX, FIX, FIX, FIX, FIX];
-
-    fn range(&self) -> [(f32, f32); 6] {
-        let [x, y] = texel_ranges(self.0);
-        [DEPTH_RANGE, x, y, LIGHT_RANGE, LIGHT_RANGE, LIGHT_RANGE]
-    }
-
-    #[inline(always)]
-    fn span(&self, rgba: &mut [u8], depth: &mut [u32], epoch: u32, s: [i32; 6], d: [i32; 6]) {
-        let mut w = Walk {
-            q: s[0],
-            x: s[1],
-            y: s[2],
-            l: [s[3], s[4], s[5]],
-        };
-        let d = Walk {
-            q: d[0],
-            x: d[1],
-            y: d[2],
-            l: [d[3], d[4], d[5]],
-        };
-        pixels::<3, Rgb>(self.0, rgba, depth, epoch, &mut w, &d);
-    }
 }
 
 /// Texture × light, perspective-correct. Fixed-point attributes: q, then the
@@ -306,65 +271,76 @@ fn perspective<const L: usize, K: Light<L>>(
     }
 }
 
-impl MixedShader<2, 3> for PerspectiveSpan<'_, Grey> {
-    const SCALE: [f32; 2] = [DEPTH_SCALE, FIX];
-    type Prep = PieceSetup;
+/// The affine and perspective shaders of light kind `$k` with `$l` light
+/// factors: `$a` = 3 + `$l` attributes for the affine span (q, texel x, y,
+/// lights), `$p` = 1 + `$l` fixed-point ones for the perspective span.
+macro_rules! light_shaders {
+    ($k:ty, $l:literal, $a:literal, $p:literal) => {
+        impl FixedShader<$a> for AffineSpan<'_, $k> {
+            const SCALE: [f32; $a] = {
+                let mut s = [FIX; $a];
+                s[0] = DEPTH_SCALE;
+                s
+            };
 
-    fn range(&self) -> [(f32, f32); 2] {
-        [DEPTH_RANGE, LIGHT_RANGE]
-    }
+            fn range(&self) -> [(f32, f32); $a] {
+                let [x, y] = texel_ranges(self.0);
+                let mut r = [LIGHT_RANGE; $a];
+                (r[0], r[1], r[2]) = (DEPTH_RANGE, x, y);
+                r
+            }
 
-    #[inline(always)]
-    fn prepare(&self, n: usize, f: [f32; 3], df: [f32; 3]) -> PieceSetup {
-        prepare(self.0, n, (f, df))
-    }
+            #[inline(always)]
+            fn span(
+                &self,
+                rgba: &mut [u8],
+                depth: &mut [u32],
+                epoch: u32,
+                s: [i32; $a],
+                d: [i32; $a],
+            ) {
+                let (mut w, d) = (Walk::affine(&s), Walk::affine(&d));
+                pixels::<$l, $k>(self.0, rgba, depth, epoch, &mut w, &d);
+            }
+        }
 
-    #[inline(always)]
-    fn span(
-        &self,
-        rgba: &mut [u8],
-        depth: &mut [u32],
-        epoch: u32,
-        s: [i32; 2],
-        d: [i32; 2],
-        prep: PieceSetup,
-        f: [f32; 3],
-        df: [f32; 3],
-    ) {
-        let (w, d) = (Walk::planes(s[0], [s[1]]), Walk::planes(d[0], [d[1]]));
-        perspective::<1, Grey>(self.0, rgba, depth, epoch, w, d, prep, (f, df));
-    }
+        impl MixedShader<$p, 3> for PerspectiveSpan<'_, $k> {
+            const SCALE: [f32; $p] = {
+                let mut s = [FIX; $p];
+                s[0] = DEPTH_SCALE;
+                s
+            };
+            type Prep = PieceSetup;
+
+            fn range(&self) -> [(f32, f32); $p] {
+                let mut r = [LIGHT_RANGE; $p];
+                r[0] = DEPTH_RANGE;
+                r
+            }
+
+            #[inline(always)]
+            fn prepare(&self, n: usize, f: [f32; 3], df: [f32; 3]) -> PieceSetup {
+                prepare(self.0, n, (f, df))
+            }
+
+            #[inline(always)]
+            fn span(
+                &self,
+                rgba: &mut [u8],
+                depth: &mut [u32],
+                epoch: u32,
+                s: [i32; $p],
+                d: [i32; $p],
+                prep: PieceSetup,
+                f: [f32; 3],
+                df: [f32; 3],
+            ) {
+                let (w, d) = (Walk::planes(&s), Walk::planes(&d));
+                perspective::<$l, $k>(self.0, rgba, depth, epoch, w, d, prep, (f, df));
+            }
+        }
+    };
 }
 
-impl MixedShader<4, 3> for PerspectiveSpan<'_, Rgb> {
-    const SCALE: [f32; 4] = [DEPTH_SCALE, FIX, FIX, FIX];
-    type Prep = PieceSetup;
-
-    fn range(&self) -> [(f32, f32); 4] {
-        [DEPTH_RANGE, LIGHT_RANGE, LIGHT_RANGE, LIGHT_RANGE]
-    }
-
-    #[inline(always)]
-    fn prepare(&self, n: usize, f: [f32; 3], df: [f32; 3]) -> PieceSetup {
-        prepare(self.0, n, (f, df))
-    }
-
-    #[inline(always)]
-    fn span(
-        &self,
-        rgba: &mut [u8],
-        depth: &mut [u32],
-        epoch: u32,
-        s: [i32; 4],
-        d: [i32; 4],
-        prep: PieceSetup,
-        f: [f32; 3],
-        df: [f32; 3],
-    ) {
-        let (w, d) = (
-            Walk::planes(s[0], [s[1], s[2], s[3]]),
-            Walk::planes(d[0], [d[1], d[2], d[3]]),
-        );
-        perspective::<3, Rgb>(self.0, rgba, depth, epoch, w, d, prep, (f, df));
-    }
-}
+light_shaders!(Grey, 1, 4, 2);
+light_shaders!(Rgb, 3, 6, 4);
