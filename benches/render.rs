@@ -10,30 +10,13 @@
 //! cached between frames beyond what a stream would reuse.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use mimic::render::{
-    testface, FrameEncoder, ImageFormat, RenderMode, RenderOptions, Renderer, Texture,
-};
+use mimic::render::{testface, FrameEncoder, ImageFormat, RenderMode, RenderOptions, Renderer};
 use std::hint::black_box;
 use std::sync::Arc;
 
-fn skin_texture() -> Arc<Texture> {
-    // A 512² texture with per-texel grain, like a photo.
-    let mut rgba = Vec::with_capacity(512 * 512 * 4);
-    let mut seed = 0x1234_5678u32;
-    for y in 0..512u32 {
-        for x in 0..512u32 {
-            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-            let grain = (seed >> 27) as u8;
-            let band = if (x / 32 + y / 32) % 2 == 0 { 20 } else { 0 };
-            rgba.extend_from_slice(&[200 + grain / 2 + band, 150 + grain, 120 + grain, 255]);
-        }
-    }
-    Arc::new(Texture::from_rgba(512, 512, &rgba).expect("valid texture"))
-}
-
 fn bench_render(c: &mut Criterion) {
     let (model, neutral) = testface::test_head(22, 20);
-    let texture = skin_texture();
+    let texture = Arc::new(testface::grain_texture());
     let mut group = c.benchmark_group("render");
     for size in [256u32, 512] {
         for mode in RenderMode::ALL {

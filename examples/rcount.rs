@@ -5,6 +5,9 @@
 //! render anchors' mesh is drawn instead, animated and framed as in
 //! `benches/render_anchor.rs`). Not part of the product.
 use mimic::render::*;
+/// Draws frame `f` of the chosen scene.
+type DrawFrame = dyn FnMut(&mut Renderer, u32);
+
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let parsed = (|| -> Option<(u32, u32, RenderMode)> {
@@ -18,35 +21,25 @@ fn main() {
         eprintln!("usage: rcount SIZE FRAMES wireframe|flat|gouraud|textured");
         std::process::exit(2);
     };
-    if let Some(dir) = std::env::var_os("MIMIC_ANCHOR_DATA") {
+    let mut r = Renderer::new(size, size);
+    let mut draw: Box<DrawFrame> = if let Some(dir) = std::env::var_os("MIMIC_ANCHOR_DATA") {
         let mut scene = anchor_mesh::AnchorScene::load(dir.as_ref()).expect("anchor data");
         let (fill, _) = scene.fill_for_coverage(size, anchor_mesh::COVERAGE);
         let mut o = scene.options(mode, fill);
-        let mut r = Renderer::new(size, size);
-        for f in 0..frames {
+        Box::new(move |r, f| {
             scene.animate(f, &mut o);
             std::hint::black_box(r.render(&scene.model, &scene.posed, &o).rgba[0]);
-        }
-        if let Some(out) = a.get(4) {
-            r.frame().to_image().save(out).expect("writes the PNG");
-        }
-        return;
-    }
-    let (model, posed) = testface::test_head(22, 20);
-    // A 512² texture with per-texel grain, as in benches/render.rs.
-    let mut rgba = Vec::with_capacity(512 * 512 * 4);
-    let mut seed = 0x1234_5678u32;
-    for _ in 0..512 * 512 {
-        seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-        let grain = (seed >> 27) as u8;
-        rgba.extend_from_slice(&[200 + grain / 2, 150 + grain, 120 + grain, 255]);
-    }
-    let tex = std::sync::Arc::new(Texture::from_rgba(512, 512, &rgba).unwrap());
-    let mut r = Renderer::new(size, size);
-    let mut o = RenderOptions::with_mode(mode);
-    o.texture = Some(tex);
-    for _ in 0..frames {
-        std::hint::black_box(r.render(&model, &posed, &o).rgba[0]);
+        })
+    } else {
+        let (model, posed) = testface::test_head(22, 20);
+        let mut o = RenderOptions::with_mode(mode);
+        o.texture = Some(std::sync::Arc::new(testface::grain_texture()));
+        Box::new(move |r, _| {
+            std::hint::black_box(r.render(&model, &posed, &o).rgba[0]);
+        })
+    };
+    for f in 0..frames {
+        draw(&mut r, f);
     }
     if let Some(out) = a.get(4) {
         r.frame().to_image().save(out).expect("writes the PNG");

@@ -170,25 +170,13 @@ pub struct BenchRenderArgs {
     pub frames: u32,
 }
 
-/// A 512² texture with per-texel grain, like a photo of skin.
-fn grain_texture() -> crate::render::Texture {
-    let mut rgba = Vec::with_capacity(512 * 512 * 4);
-    let mut seed = 0x2545_f491u32;
-    for _ in 0..512 * 512 {
-        seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-        let g = (seed >> 27) as u8;
-        rgba.extend_from_slice(&[200 + g / 2, 150 + g, 120 + g, 255]);
-    }
-    crate::render::Texture::from_rgba(512, 512, &rgba).expect("valid texture size")
-}
-
 pub fn bench(args: BenchRenderArgs) -> Result<(), CliError> {
     let model = crate::face::source::load_model(&args.model)?;
     let mut opts = RenderOptions::with_mode(args.mode);
     opts.texture = Some(Arc::new(match &args.texture {
         Some(p) => crate::render::Texture::load(p)
             .map_err(|e| format!("--texture {}: {e}", p.display()))?,
-        None => grain_texture(),
+        None => crate::render::testface::grain_texture(),
     }));
     let mut poser = Poser::new(&model);
     let mut renderer = Renderer::new(args.size.0, args.size.1);

@@ -141,6 +141,23 @@ pub fn test_head(cols: u32, rows: u32) -> (FaceModel, PosedFace) {
     (model, posed)
 }
 
+/// A 512² stand-in for a photo of skin, for benchmarks and demos: skin
+/// tones with per-texel grain and a faint 32-texel checker, so that every
+/// texel differs from its neighbours as in a real photo.
+pub fn grain_texture() -> super::Texture {
+    let mut rgba = Vec::with_capacity(512 * 512 * 4);
+    let mut seed = 0x1234_5678u32;
+    for y in 0..512u32 {
+        for x in 0..512u32 {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            let grain = (seed >> 27) as u8;
+            let band = if (x / 32 + y / 32) % 2 == 0 { 20 } else { 0 };
+            rgba.extend_from_slice(&[200 + grain / 2 + band, 150 + grain, 120 + grain, 255]);
+        }
+    }
+    super::Texture::from_rgba(512, 512, &rgba).expect("a valid texture size")
+}
+
 /// The neutral pose of any model: its positions, smooth normals and eyes.
 pub fn neutral_pose(model: &FaceModel) -> PosedFace {
     let mut normals = Vec::new();
