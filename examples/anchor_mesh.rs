@@ -50,15 +50,6 @@ fn main() {
     for (a, b) in edges {
         writeln!(f, "e {a} {b}").unwrap();
     }
-    let mut tex = Vec::new();
-    let mut seed = 0x1234_5678u32;
-    for y in 0..512u32 {
-        for x in 0..512u32 {
-            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-            let grain = (seed >> 27) as u8;
-            let band = if (x / 32 + y / 32) % 2 == 0 { 20 } else { 0 };
-            tex.extend_from_slice(&[200 + grain / 2 + band, 150 + grain, 120 + grain, 255]);
-        }
-    }
+    let tex = mimic::render::testface::grain_rgba();
     std::fs::write(format!("{dir}/texture.rgba"), tex).unwrap();
 }

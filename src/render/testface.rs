@@ -145,6 +145,11 @@ pub fn test_head(cols: u32, rows: u32) -> (FaceModel, PosedFace) {
 /// tones with per-texel grain and a faint 32-texel checker, so that every
 /// texel differs from its neighbours as in a real photo.
 pub fn grain_texture() -> super::Texture {
+    super::Texture::from_rgba(512, 512, &grain_rgba()).expect("a valid texture size")
+}
+
+/// The texels of [`grain_texture`] as raw RGBA rows, top first.
+pub fn grain_rgba() -> Vec<u8> {
     let mut rgba = Vec::with_capacity(512 * 512 * 4);
     let mut seed = 0x1234_5678u32;
     for y in 0..512u32 {
@@ -155,7 +160,7 @@ pub fn grain_texture() -> super::Texture {
             rgba.extend_from_slice(&[200 + grain / 2 + band, 150 + grain, 120 + grain, 255]);
         }
     }
-    super::Texture::from_rgba(512, 512, &rgba).expect("a valid texture size")
+    rgba
 }
 
 /// The neutral pose of any model: its positions, smooth normals and eyes.

@@ -271,17 +271,20 @@ fn perspective<const L: usize, K: Light<L>>(
     }
 }
 
+/// Fixed-point scales of a textured span: depth first, 16.16 for the rest.
+const fn depth_then_fixed<const N: usize>() -> [f32; N] {
+    let mut s = [FIX; N];
+    s[0] = DEPTH_SCALE;
+    s
+}
+
 /// The affine and perspective shaders of light kind `$k` with `$l` light
 /// factors: `$a` = 3 + `$l` attributes for the affine span (q, texel x, y,
 /// lights), `$p` = 1 + `$l` fixed-point ones for the perspective span.
 macro_rules! light_shaders {
     ($k:ty, $l:literal, $a:literal, $p:literal) => {
         impl FixedShader<$a> for AffineSpan<'_, $k> {
-            const SCALE: [f32; $a] = {
-                let mut s = [FIX; $a];
-                s[0] = DEPTH_SCALE;
-                s
-            };
+            const SCALE: [f32; $a] = depth_then_fixed();
 
             fn range(&self) -> [(f32, f32); $a] {
                 let [x, y] = texel_ranges(self.0);
@@ -305,11 +308,7 @@ macro_rules! light_shaders {
         }
 
         impl MixedShader<$p, 3> for PerspectiveSpan<'_, $k> {
-            const SCALE: [f32; $p] = {
-                let mut s = [FIX; $p];
-                s[0] = DEPTH_SCALE;
-                s
-            };
+            const SCALE: [f32; $p] = depth_then_fixed();
             type Prep = PieceSetup;
 
             fn range(&self) -> [(f32, f32); $p] {
