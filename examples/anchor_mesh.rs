@@ -19,6 +19,7 @@ fn main() {
             edges.insert((a.min(b), a.max(b)));
         }
     }
+    std::fs::create_dir_all(&dir).expect("creates OUT_DIR");
     let mut f = std::fs::File::create(format!("{dir}/face.mesh")).unwrap();
     writeln!(
         f,
