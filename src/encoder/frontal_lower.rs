@@ -28,13 +28,13 @@ fn chin_outline(c: &Ctx, fr: &Frame, v_step: f32) -> f32 {
     let bright = rows(v_step - 0.12, v_step)
         .map(row)
         .fold(f32::MIN, f32::max);
-    let dark = rows(v_step, v_step + 0.15)
-        .map(row)
-        .fold(f32::MAX, f32::min);
+    let below: Vec<(f32, f32)> = rows(v_step, v_step + 0.15).map(|v| (v, row(v))).collect();
+    let dark = below.iter().map(|r| r.1).fold(f32::MAX, f32::min);
     let threshold = bright - CHIN_EDGE_FRACTION * (bright - dark);
-    rows(v_step, v_step + 0.15)
-        .find(|&v| row(v) <= threshold)
-        .unwrap_or(v_step)
+    below
+        .iter()
+        .find(|r| r.1 <= threshold)
+        .map_or(v_step, |r| r.0)
 }
 
 /// See [`chin_outline`]; the templates' chin bottom lies at 0.7–0.94 of the
