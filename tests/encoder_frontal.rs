@@ -1,10 +1,11 @@
 //! Frontal-pipeline tests on a synthetic face drawn here (no reference data):
 //! the raster helpers the detectors lean on (box blur against a direct sum,
 //! hole filling) and the lip line, lower lip border, mouth corners, lower lids
-//! and brows on a drawn face whose true positions are known.
+//! and brows on a drawn face whose true positions are known, and the lip
+//! colour direction on light and dark skin.
 
 use image::{Rgb, RgbImage};
-use mimic::encoder::raster::Plane;
+use mimic::encoder::raster::{Plane, Rgb as RgbPlanes};
 use mimic::encoder::segment::Mask;
 use mimic::encoder::{correct, intake, EncodeOptions, View};
 use mimic_proto::FeatureId;
@@ -147,6 +148,7 @@ fn drawn_face_mouth_lids_and_brows_are_found_where_drawn() {
     near((3, 5), [355.0, 270.0], [3.0, 3.0]);
     near((3, 6), [245.0, 270.0], [3.0, 3.0]);
     near((2, 2), [300.0, 420.0], [3.0, 3.0]);
+    near((8, 1), [300.0, 406.0], [3.0, 4.0]);
     near((8, 2), [300.0, 434.0], [3.0, 4.0]);
     near((8, 3), [341.0, 420.0], [8.0, 4.0]);
     near((8, 4), [259.0, 420.0], [8.0, 4.0]);
@@ -158,4 +160,38 @@ fn drawn_face_mouth_lids_and_brows_are_found_where_drawn() {
     for (id, x) in [((4, 1), 322.0), ((4, 2), 278.0)] {
         near(id, [x, 241.0], [8.0, 5.0]);
     }
+}
+
+/// Two pixels: skin above the lip and the vermilion.
+fn two_pixels(skin: [f32; 3], lip: [f32; 3]) -> RgbPlanes {
+    let mut p = RgbPlanes::new(2, 1);
+    for (i, c) in [skin, lip].into_iter().enumerate() {
+        p.r.data[i] = c[0];
+        p.g.data[i] = c[1];
+        p.b.data[i] = c[2];
+    }
+    p
+}
+
+#[test]
+fn chroma_mix_weights_cr_and_cb_and_separates_lips_on_dark_skin() {
+    let px = two_pixels([205.0, 150.0, 120.0], [180.0, 85.0, 85.0]);
+    let (cr, cb) = (px.chroma_cr(), px.chroma_cb());
+    let mix = px.chroma_mix(1.0, 4.0);
+    for i in 0..2 {
+        let want = 128.0 + (cr.data[i] - 128.0) + 4.0 * (cb.data[i] - 128.0);
+        assert!(
+            (mix.data[i] - want).abs() < 1e-3,
+            "{} vs {want}",
+            mix.data[i]
+        );
+    }
+    // Light skin: red lips are redder and bluer than the skin.
+    assert!(cr.data[1] > cr.data[0] && mix.data[1] > mix.data[0]);
+    // Dark skin (colours as on the London set's person 042): the lip is less
+    // red than the brown skin above it, but bluer, and the mix says so.
+    let dark = two_pixels([83.0, 61.0, 53.0], [87.0, 71.0, 72.0]);
+    assert!(dark.chroma_cr().data[1] < dark.chroma_cr().data[0]);
+    let mix = dark.chroma_mix(1.0, 4.0);
+    assert!(mix.data[1] > mix.data[0] + 10.0, "{:?}", mix.data);
 }

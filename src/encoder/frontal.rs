@@ -92,7 +92,8 @@ impl Frame {
 pub(super) struct Ctx<'a> {
     pub(super) gray: &'a Plane,
     pub(super) blur: Plane,
-    pub(super) cr: Plane,
+    /// Skin-to-lip colour direction ([`frontal_mouth::lip_chroma`]).
+    pub(super) lip_chroma: Plane,
     pub(super) gx: Plane,
     pub(super) mag: Plane,
     pub(super) fg: &'a Mask,
@@ -291,7 +292,7 @@ pub fn locate(
     let ctx = Ctx {
         gray,
         blur: gray.box_blur((0.01 * d).max(1.0) as usize),
-        cr: rgb.chroma_cr().box_blur((0.01 * d).max(1.0) as usize),
+        lip_chroma: frontal_mouth::lip_chroma(rgb).box_blur((0.01 * d).max(1.0) as usize),
         gx,
         mag,
         fg,

@@ -8,10 +8,11 @@
 //! position of the stomion below the subnasale (sn–sto ≈ 20–22 mm, Farkas 1994,
 //! ≈ 0.35 of the ≈ 62 mm pupil distance). The lower lip border is the upper
 //! edge of the shadow band under the lower lip, the upper border the strongest
-//! skin-to-lip change of colour (Cr) and brightness. Does not look at the chin
+//! skin-to-lip change of colour ([`lip_chroma`]) and brightness. Does not look at the chin
 //! (it only moves the chin's midline points to the mouth's midline afterwards).
 
 use super::frontal::{f, scan, Ctx, Found, Frame};
+use super::raster::{Plane, Rgb};
 
 /// Stomion below the subnasale in pupil distances (anthropometric norm) and
 /// the spread allowed around it (a weak prior, wider than the population's).
@@ -22,6 +23,20 @@ const STO_SPREAD: f32 = 0.12;
 /// brighten and still count as the mouth (see [`mouth_corners`]; 0.35 / 0.5 /
 /// 0.7 score alike on the London set).
 const LINE_DARK: f32 = 0.5;
+
+/// Weight of Cb against Cr in [`lip_chroma`] (2.5 / 3 / 4 / 6 score alike
+/// on the London set, dlib-28 0.0307 / 0.0306 / 0.0305 / 0.0304; 0.5–1.75
+/// 0.0311–0.0313; Cr alone 0.0317).
+const LIP_CB_WEIGHT: f32 = 4.0;
+
+/// The colour direction in which lips differ from the skin around them: the
+/// vermilion is bluer (higher Cb) than the skin above it on every face of the
+/// London set, light or dark (the skin is yellower), while it is redder
+/// (higher Cr) only on light skin, and on dark skin often less red. So Cb
+/// carries most of the weight and Cr the rest: `Cr + 4 Cb` (128-centred).
+pub(super) fn lip_chroma(rgb: &Rgb) -> Plane {
+    rgb.chroma_mix(1.0, LIP_CB_WEIGHT)
+}
 
 /// Returns the frame v of the lip line.
 pub(super) fn mouth(c: &Ctx, fr: &Frame, v15: f32, out: &mut Found) -> f32 {
@@ -139,7 +154,8 @@ fn mouth_corners(c: &Ctx, fr: &Frame, vm: f32, conf: f32, out: &mut Found) -> [f
 /// 8.1, 8.2 on the midline and the Cupid's-bow peaks 8.9, 8.10.
 fn lip_borders(c: &Ctx, fr: &Frame, vm: f32, mw: f32, prof: &[(f32, f32)], out: &mut Found) {
     let px = fr.px();
-    // Skin-to-lip change going toward the lip line: redder (Cr) and darker.
+    // Skin-to-lip change going toward the lip line: more lip-coloured
+    // (`lip_chroma`) and darker.
     let lip_edge = |u: f32, v0: f32, v1: f32, upward: bool| -> (f32, f32) {
         scan(v0, v1, px, |v| {
             let d = 0.03;
@@ -151,7 +167,7 @@ fn lip_borders(c: &Ctx, fr: &Frame, vm: f32, mw: f32, prof: &[(f32, f32)], out: 
             // a is on the skin side, b on the lip side.
             let qa = fr.img(u, a);
             let qb = fr.img(u, b);
-            (c.cr.sample(qb[0], qb[1]) - c.cr.sample(qa[0], qa[1]))
+            (c.lip_chroma.sample(qb[0], qb[1]) - c.lip_chroma.sample(qa[0], qa[1]))
                 + 0.3 * (c.blur.sample(qa[0], qa[1]) - c.blur.sample(qb[0], qb[1]))
         })
     };

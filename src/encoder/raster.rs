@@ -271,6 +271,20 @@ impl Rgb {
         }
         p
     }
+
+    /// A weighted sum of the BT.601 chromas, `128 + kr (Cr − 128) + kb (Cb −
+    /// 128)`, in one pass (e.g. a colour direction along which two materials
+    /// differ).
+    pub fn chroma_mix(&self, kr: f32, kb: f32) -> Plane {
+        let mut p = Plane::new(self.w(), self.h());
+        for i in 0..p.data.len() {
+            let (r, g, b) = (self.r.data[i], self.g.data[i], self.b.data[i]);
+            let cr = 0.5 * r - 0.418688 * g - 0.081312 * b;
+            let cb = -0.168736 * r - 0.331264 * g + 0.5 * b;
+            p.data[i] = 128.0 + kr * cr + kb * cb;
+        }
+        p
+    }
 }
 
 /// Sobel gradients (thesis eq. 4.9–4.10 with c = 2): returns (Sx, Sy, magnitude).
