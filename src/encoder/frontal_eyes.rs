@@ -2,13 +2,16 @@
 //! eyes (3.1–3.4, 3.7, 3.8, 3.11, 3.12) around the pupils found there.
 //!
 //! The corners and upper lids come from the lid parabolas of the deformable
-//! template ([`super::eye_template`], thesis §4.2.2). The lower lid is measured
+//! template ([`super::eye_template`], thesis §4.2.2); each outer corner is the
+//! mean of the parabolas' end and the tip of the sclera wedge
+//! ([`super::eye_corners`]). The lower lid is measured
 //! directly: below the pupil the dark iris gives way to the lower lid and the
 //! cheek skin, and the lid margin is where the brightness profile along the
 //! face's vertical crosses halfway from the iris' darkest level to the skin
 //! level below the eye (the parabola's lower arc is only weakly driven there,
 //! since the iris rim masks it). Does not find the pupils.
 
+use super::eye_corners;
 use super::eye_template;
 use super::frontal::{f, Ctx, Found, Frame};
 
@@ -50,6 +53,21 @@ pub(super) fn eyes(
                 quality: 0.2,
             }
         };
+        let mut fit = fit;
+        if refine {
+            // Outer corner: the parabola's end and the sclera wedge's tip are
+            // two measurements of it, with errors of opposite tendency (the
+            // lashes run on past the canthus; a shadowed sclera ends early):
+            // their mean (weights 0.3–0.7 score alike on the London set).
+            if let Some(p) = eye_corners::sclera_tip(&valley, &fit, theta, subject_left) {
+                let corner = if subject_left {
+                    &mut fit.corner_right
+                } else {
+                    &mut fit.corner_left
+                };
+                *corner = [0.5 * (corner[0] + p[0]), 0.5 * (corner[1] + p[1])];
+            }
+        }
         let q = (0.3 + fit.quality).clamp(0.2, 0.8);
         let (lower_lid, lower_q) = if refine {
             lower_lid_margin(c, fr, pupil).unwrap_or((fit.lower_lid, 0.2))

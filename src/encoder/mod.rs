@@ -15,6 +15,7 @@
 pub mod align;
 pub mod correct;
 pub mod debug;
+pub mod eye_corners;
 pub mod eye_template;
 pub mod fdp;
 pub mod frontal;
