@@ -1,9 +1,10 @@
-//! The sclera-wedge corner measurement ([`mimic::encoder::eye_corners`]) on
-//! drawn eyes: a lash line running on past the outer corner must not carry the
-//! corner with it, a corner already inside stays put, and a patch without a
-//! white of the eye gives no measurement.
+//! The second corner measurements ([`mimic::encoder::eye_corners`]) on drawn
+//! eyes: a lash line running on past the outer corner must not carry the
+//! sclera-wedge tip with it, a corner already inside stays put, a lid line
+//! bending down past the template's inner corner is followed to its end, and
+//! a patch without an eye gives no measurement.
 
-use mimic::encoder::eye_corners::sclera_tip;
+use mimic::encoder::eye_corners::{lid_line_end, sclera_tip};
 use mimic::encoder::eye_template::EyeFit;
 use mimic::encoder::raster::Plane;
 
@@ -89,4 +90,30 @@ fn no_white_of_the_eye_means_no_measurement() {
         sclera_tip(&flat, &fit_with_right_corner(82.0, 30.0), 0.0, true),
         None
     );
+}
+
+#[test]
+fn the_inner_corner_follows_the_lid_line_down_to_its_end() {
+    // Skin with a dark lid line along y = 40 up to the template's inner
+    // corner at x = 40, then bending down to end at (35, 45).
+    let (w, h) = (130usize, 80usize);
+    let mut p = Plane::new(w, h);
+    for y in 0..h {
+        for x in 0..w {
+            let (xf, yf) = (x as f32, y as f32);
+            let along = (40.0..80.0).contains(&xf) && (yf - 40.0).abs() < 1.5;
+            let bend = (35.0..40.0).contains(&xf) && (yf - (40.0 + (40.0 - xf))).abs() < 1.5;
+            p.data[y * w + x] = if along || bend { 40.0 } else { 150.0 };
+        }
+    }
+    let v = valley(&p);
+    let mut fit = fit_with_right_corner(82.0, 30.0);
+    fit.corner_left = [40.0, 40.0];
+    let end = lid_line_end(&v, &fit, 0.0, false).expect("the lid line is visible");
+    assert!(
+        (end[0] - 35.0).abs() <= 1.5 && (end[1] - 45.0).abs() <= 1.5,
+        "{end:?}"
+    );
+    let flat = Plane::new(130, 80);
+    assert_eq!(lid_line_end(&flat, &fit, 0.0, false), None);
 }

@@ -1,4 +1,6 @@
-//! Eye corners from the white of the eye: the tip of the sclera wedge.
+//! Second measurements of the eye corners, beside the lid parabolas' ends:
+//! the outer corner as the tip of the sclera wedge, the inner corner as the
+//! end of the lid line.
 //!
 //! The lid parabolas of the eye template ([`super::eye_template`]) end where
 //! their valley and edge response fades; beyond the outer canthus the upper
@@ -13,6 +15,12 @@
 //! is the first column past them, at the height the wedge has drifted to. Does not fit
 //! the lids or find the pupil, and never moves a corner outward past the
 //! template's (the wedge is searched only inside the parabolas).
+//!
+//! At the inner corner the parabolas end too early and too high: the upper
+//! lid bends down toward the caruncle to meet the lower lid below the
+//! parabolas' corner line. There the lid line is followed on from the
+//! template's corner toward the nose, falling freely and barely rising, to
+//! where its darkness fades ([`lid_line_end`]).
 
 use super::eye_template::EyeFit;
 use super::raster::Plane;
@@ -143,5 +151,72 @@ pub fn sclera_tip(
     Some([
         xe[0] + x1 * e1[0] + x2 * e2[0],
         xe[1] + x1 * e1[1] + x2 * e2[1],
+    ])
+}
+
+/// How far the lid line's darkness may fade, as a fraction of its level at
+/// the template's inner corner, before the track ends (0.4 / 0.5 / 0.6 / 0.7
+/// score alike on the London set).
+const LID_FADE: f32 = 0.5;
+
+/// The inner corner as the end of the lid line: toward the canthus the upper
+/// lid bends down to meet the lower one, past the parabolas' end. From the
+/// template's inner corner the darkest line is followed toward the nose,
+/// column by column across the eye line, free to fall up to three pixels per
+/// pixel and to rise one pixel in four, until its valley response fades under
+/// [`LID_FADE`] of its level at the start (at most 0.6 iris radii on).
+/// `toward_right` picks the corner on the image's right. `None` when the
+/// line is too faint to follow.
+pub fn lid_line_end(
+    valley: &Plane,
+    fit: &EyeFit,
+    theta: f32,
+    toward_right: bool,
+) -> Option<[f32; 2]> {
+    let r = fit.iris_radius.max(1.0);
+    let (e1, e2) = ([theta.cos(), theta.sin()], [-theta.sin(), theta.cos()]);
+    let o = if toward_right {
+        fit.corner_right
+    } else {
+        fit.corner_left
+    };
+    let s = if toward_right { 1.0 } else { -1.0 };
+    let at = |x1: f32, x2: f32| {
+        valley.sample(
+            o[0] + x1 * e1[0] + x2 * e2[0],
+            o[1] + x1 * e1[1] + x2 * e2[1],
+        )
+    };
+    let col_max = |x1: f32, lo: f32, hi: f32| {
+        let mut best = (lo, f32::MIN);
+        let mut x2 = lo;
+        while x2 <= hi {
+            let v = at(x1, x2);
+            if v > best.1 {
+                best = (x2, v);
+            }
+            x2 += 0.5;
+        }
+        best
+    };
+    let (mut track, level) = col_max(0.0, -1.0, 1.0);
+    if level < 4.0 {
+        return None;
+    }
+    let fade = LID_FADE * level;
+    let mut x1 = 0.0f32;
+    let mut last = (0.0, track);
+    while x1.abs() < 0.6 * r {
+        x1 += s * 0.5;
+        let (x2, v) = col_max(x1, track - 0.125, track + 1.5);
+        if v < fade {
+            break;
+        }
+        track = x2;
+        last = (x1, track);
+    }
+    Some([
+        o[0] + last.0 * e1[0] + last.1 * e2[0],
+        o[1] + last.0 * e1[1] + last.1 * e2[1],
     ])
 }

@@ -2,9 +2,9 @@
 //! eyes (3.1–3.4, 3.7, 3.8, 3.11, 3.12) around the pupils found there.
 //!
 //! The corners and upper lids come from the lid parabolas of the deformable
-//! template ([`super::eye_template`], thesis §4.2.2); each outer corner is the
-//! mean of the parabolas' end and the tip of the sclera wedge
-//! ([`super::eye_corners`]). The lower lid is measured
+//! template ([`super::eye_template`], thesis §4.2.2); each corner is the mean
+//! of the parabolas' end and a second measurement ([`super::eye_corners`]):
+//! the tip of the sclera wedge outside, the end of the lid line inside. The lower lid is measured
 //! directly: below the pupil the dark iris gives way to the lower lid and the
 //! cheek skin, and the lid margin is where the brightness profile along the
 //! face's vertical crosses halfway from the iris' darkest level to the skin
@@ -64,6 +64,17 @@ pub(super) fn eyes(
                     &mut fit.corner_right
                 } else {
                     &mut fit.corner_left
+                };
+                *corner = [0.5 * (corner[0] + p[0]), 0.5 * (corner[1] + p[1])];
+            }
+            // Inner corner: likewise the mean of the parabolas' end and the
+            // end of the lid line bending down toward the caruncle (weights
+            // 0.5 / 0.75 / 1.0 score alike on the London set).
+            if let Some(p) = eye_corners::lid_line_end(&valley, &fit, theta, !subject_left) {
+                let corner = if subject_left {
+                    &mut fit.corner_left
+                } else {
+                    &mut fit.corner_right
                 };
                 *corner = [0.5 * (corner[0] + p[0]), 0.5 * (corner[1] + p[1])];
             }
