@@ -8,8 +8,9 @@
 //! sustained stretch. Outward the contrast is against the skin above and
 //! below, down to a tenth of the seed's (the README's tail end is where the
 //! thin tail has all but faded); inward it is against the skin above only
-//! (below the brow head lies the shadowed eye socket), and the head ends
-//! where that falls under three quarters of the seed's. The tail may fall well below
+//! (below the brow head lies the shadowed eye socket), with the forehead's
+//! own shading slope taken off, and the head ends where that falls under
+//! three quarters of the seed's. The tail may fall well below
 //! the seed, and beyond the outer eye corner the skin sample below the ridge
 //! may go down to the eye line. The ends of the track are the inner and outer
 //! brow ends; the top (4.3/4.4) is the upper brow edge just outside the pupil
@@ -46,6 +47,12 @@ fn ridge(c: &Ctx, fr: &Frame, u: f32, v: f32, floor: f32) -> f32 {
     s(u, v - 0.14).min(s(u, (v + 0.1).min(floor))) - s(u, v)
 }
 
+/// Share of the forehead's own brightness slope (from 0.28 to 0.14 above the
+/// track) that is taken as shading continuing down to the track. 0.25 / 0.5 /
+/// 0.75 / 1.0 give dlib-28 0.0289 / 0.0288 / 0.0288 / 0.0289 on the London
+/// set (0 gives 0.0290), both halves better at each.
+const SHADING_SLOPE: f32 = 0.5;
+
 /// Contrast of frame (u, v) against the skin above it only: toward the nose
 /// the skin below the brow head is the shadowed eye socket, so the two-sided
 /// [`ridge`] fades there while the brow still goes on.
@@ -54,7 +61,19 @@ fn upper_contrast(c: &Ctx, fr: &Frame, u: f32, v: f32) -> f32 {
         let q = fr.img(u, v);
         c.blur.sample(q[0], q[1])
     };
-    s(u, v - 0.14) - s(u, v)
+    shading_corrected_contrast(s(u, v - 0.28), s(u, v - 0.14), s(u, v))
+}
+
+/// How much darker `here` is than the skin `above` it, after the shading
+/// slope of the forehead (`far_above` to `above`, the same distance again
+/// higher) is continued down to `here` at [`SHADING_SLOPE`]. Between the
+/// brows the skin darkens steadily from the lit forehead toward the nose
+/// root, so bare skin there is darker than the skin above it without being
+/// brow; the plain step kept the inner track running past the brow head on
+/// such faces (4.1 of 006 and 008, 4.2 of 025 and 042). A brow is a step
+/// that the slope above does not predict.
+fn shading_corrected_contrast(far_above: f32, above: f32, here: f32) -> f32 {
+    above - here - SHADING_SLOPE * (far_above - above)
 }
 
 /// One track step: the best of v−px … v+2px in column u by `contrast` (a brow
@@ -208,5 +227,50 @@ pub(super) fn brows(c: &Ctx, fr: &Frame, pl: [f32; 2], pr: [f32; 2], out: &mut F
         out.insert(inner_id, (fr.img(inner.0, inner.1), conf));
         out.insert(outer_id, (fr.img(outer.0, outer.1), outer_conf));
         out.insert(top_id, (fr.img(top.0, top.1), conf));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shading_corrected_contrast;
+
+    /// A synthetic forehead column: brightness falls 1 level per pixel from
+    /// the hairline toward the nose (shading), with a 30-level dark brow at
+    /// rows 40..50. Samples are 14 px apart, as 0.14 pupil distances are at
+    /// 100 px per pupil distance.
+    fn column(row: f32) -> f32 {
+        let skin = 200.0 - row;
+        if (40.0..50.0).contains(&row) {
+            skin - 30.0
+        } else {
+            skin
+        }
+    }
+
+    fn contrast_at(row: f32) -> f32 {
+        shading_corrected_contrast(column(row - 28.0), column(row - 14.0), column(row))
+    }
+
+    #[test]
+    fn shaded_bare_skin_scores_below_the_plain_step() {
+        // Bare skin below the brow: the plain step sees 14 levels of
+        // "contrast" from shading alone; the corrected one half of that.
+        let row = 80.0;
+        let plain = column(row - 14.0) - column(row);
+        assert!((plain - 14.0).abs() < 1e-4);
+        assert!(contrast_at(row) < 0.6 * plain, "{}", contrast_at(row));
+    }
+
+    #[test]
+    fn brow_on_a_shaded_forehead_still_stands_out() {
+        let brow = contrast_at(45.0);
+        let skin = contrast_at(80.0);
+        assert!(brow > 30.0, "brow contrast {brow}");
+        assert!(brow > 4.0 * skin, "brow {brow} vs skin {skin}");
+    }
+
+    #[test]
+    fn flat_lighting_leaves_the_step_unchanged() {
+        assert_eq!(shading_corrected_contrast(150.0, 150.0, 120.0), 30.0);
     }
 }
