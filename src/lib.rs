@@ -14,6 +14,7 @@
 //! - [`personalize`] — deforms the generic face to a person; texture from the photos.
 //! - [`server`] — HTTP model building and WebSocket streaming.
 //! - [`store`] — model storage (on disk by default).
+//! - [`files`] — reading a local input file whole, with a size limit.
 //! - [`cli`] — the `mimic` command's subcommands.
 //!
 //! Wire types and MPEG-4 constants live in the `mimic-proto` crate (`proto/`).
@@ -23,6 +24,7 @@ pub mod anim;
 pub mod cli;
 pub mod encoder;
 pub mod face;
+pub mod files;
 pub mod muscle;
 pub mod personalize;
 pub mod pose;

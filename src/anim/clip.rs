@@ -19,6 +19,7 @@ use super::fapfile::{parse_fap, FapFileError};
 use super::fapmap::{FapPose, FapRig};
 use super::keyframe::{parse_keyframes, KeyframeError};
 use super::state::{Animation, Interpolation, Key};
+use crate::files::LimitedReadError;
 use crate::pose::FaceState;
 use mimic_proto::fap::FapFrame;
 use std::collections::BTreeMap;
@@ -185,11 +186,11 @@ pub fn load_clip(
         path: name.clone(),
         source,
     };
-    let len = std::fs::metadata(path).map_err(io)?.len();
-    if len > MAX_CLIP_BYTES {
-        return Err(ClipError::TooLarge(name));
-    }
-    let bytes = std::fs::read(path).map_err(io)?;
+    let bytes = match crate::files::read_limited(path, MAX_CLIP_BYTES) {
+        Ok(bytes) => bytes,
+        Err(LimitedReadError::Io(e)) => return Err(io(e)),
+        Err(LimitedReadError::TooLarge { .. }) => return Err(ClipError::TooLarge(name)),
+    };
     let text = String::from_utf8_lossy(&bytes);
     let ext = path
         .extension()

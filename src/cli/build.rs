@@ -55,17 +55,8 @@ pub struct BuildArgs {
 }
 
 fn read_limited(path: &Path) -> Result<Vec<u8>, CliError> {
-    let len = std::fs::metadata(path)
-        .map_err(|e| format!("{}: {e}", path.display()))?
-        .len();
-    if len > MAX_INPUT_BYTES {
-        return Err(format!(
-            "{}: {len} bytes is more than the {MAX_INPUT_BYTES}-byte limit",
-            path.display()
-        )
-        .into());
-    }
-    std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()).into())
+    crate::files::read_limited(path, MAX_INPUT_BYTES)
+        .map_err(|e| format!("{}: {e}", path.display()).into())
 }
 
 /// Reads the `front.points` and `profile.points` of a features file.

@@ -12,6 +12,7 @@
 
 use super::{Camera, Light, Lighting, Material, RenderMode, RenderOptions, Renderer, Texture};
 use crate::face::{FaceModel, Jaw, Region};
+use crate::files::LimitedReadError;
 use crate::muscle::FalloffLaw;
 use crate::pose::PosedFace;
 use glam::{Vec2, Vec3};
@@ -59,11 +60,11 @@ fn read_limited(path: &Path) -> Result<Vec<u8>, AnchorMeshError> {
         path: name.clone(),
         source,
     };
-    let len = std::fs::metadata(path).map_err(io)?.len();
-    if len > MAX_MESH_BYTES {
-        return Err(AnchorMeshError::TooBig { path: name });
+    match crate::files::read_limited(path, MAX_MESH_BYTES) {
+        Ok(bytes) => Ok(bytes),
+        Err(LimitedReadError::Io(e)) => Err(io(e)),
+        Err(LimitedReadError::TooLarge { .. }) => Err(AnchorMeshError::TooBig { path: name }),
     }
-    std::fs::read(path).map_err(io)
 }
 
 /// Positions, normals, texture coordinates (ours: origin top row flipped

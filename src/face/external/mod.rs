@@ -7,6 +7,7 @@
 pub mod obj;
 
 use super::{Expression, Eye, FaceModel, FeatureId, Jaw, ModelError, Region};
+use crate::files::LimitedReadError;
 use crate::muscle::{FalloffLaw, Muscle};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -78,12 +79,16 @@ fn read_text(path: &Path) -> Result<String, ExternalError> {
         path: path.to_path_buf(),
         source,
     };
-    if std::fs::metadata(path).map_err(io)?.len() > MAX_FILE_BYTES {
-        return Err(ExternalError::TooLarge {
-            path: path.to_path_buf(),
-        });
-    }
-    String::from_utf8(std::fs::read(path).map_err(io)?).map_err(|e| ExternalError::Sidecar {
+    let bytes = match crate::files::read_limited(path, MAX_FILE_BYTES) {
+        Ok(bytes) => bytes,
+        Err(LimitedReadError::Io(e)) => return Err(io(e)),
+        Err(LimitedReadError::TooLarge { .. }) => {
+            return Err(ExternalError::TooLarge {
+                path: path.to_path_buf(),
+            })
+        }
+    };
+    String::from_utf8(bytes).map_err(|e| ExternalError::Sidecar {
         path: path.to_path_buf(),
         message: format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
     })

@@ -14,6 +14,7 @@ pub mod parse;
 pub mod rig;
 
 use super::{Expression, FaceModel, ModelError};
+use crate::files::LimitedReadError;
 use crate::muscle::{FalloffLaw, LinearMuscle, Muscle};
 use glam::Vec3;
 use parse::{IndexRow, ParseError};
@@ -54,13 +55,15 @@ fn read(path: &Path) -> Result<String, WatersError> {
         path: path.to_path_buf(),
         source,
     };
-    let meta = std::fs::metadata(path).map_err(io)?;
-    if meta.len() > MAX_FILE_BYTES {
-        return Err(WatersError::TooLarge {
-            path: path.to_path_buf(),
-        });
-    }
-    let bytes = std::fs::read(path).map_err(io)?;
+    let bytes = match crate::files::read_limited(path, MAX_FILE_BYTES) {
+        Ok(bytes) => bytes,
+        Err(LimitedReadError::Io(e)) => return Err(io(e)),
+        Err(LimitedReadError::TooLarge { .. }) => {
+            return Err(WatersError::TooLarge {
+                path: path.to_path_buf(),
+            })
+        }
+    };
     String::from_utf8(bytes).map_err(|e| WatersError::Invalid {
         path: path.to_path_buf(),
         message: format!(
