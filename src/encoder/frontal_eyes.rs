@@ -55,28 +55,23 @@ pub(super) fn eyes(
         };
         let mut fit = fit;
         if refine {
-            // Outer corner: the parabola's end and the sclera wedge's tip are
-            // two measurements of it, with errors of opposite tendency (the
-            // lashes run on past the canthus; a shadowed sclera ends early):
-            // their mean (weights 0.3–0.7 score alike on the London set).
-            if let Some(p) = eye_corners::sclera_tip(&valley, &fit, theta, subject_left) {
-                let corner = if subject_left {
-                    &mut fit.corner_right
-                } else {
-                    &mut fit.corner_left
-                };
-                *corner = [0.5 * (corner[0] + p[0]), 0.5 * (corner[1] + p[1])];
-            }
-            // Inner corner: likewise the mean of the parabolas' end and the
-            // end of the lid line bending down toward the caruncle (weights
-            // 0.5 / 0.75 / 1.0 score alike on the London set).
-            if let Some(p) = eye_corners::lid_line_end(&valley, &fit, theta, !subject_left) {
-                let corner = if subject_left {
-                    &mut fit.corner_left
-                } else {
-                    &mut fit.corner_right
-                };
-                *corner = [0.5 * (corner[0] + p[0]), 0.5 * (corner[1] + p[1])];
+            // Each corner is the mean of the parabolas' end and a second
+            // measurement whose error tends the other way. Outside: the tip of
+            // the sclera wedge (the lashes run on past the canthus; a shadowed
+            // sclera ends early; weights 0.3–0.7 score alike on the London
+            // set). Inside: the end of the lid line bending down toward the
+            // caruncle (weights 0.5 / 0.75 / 1.0 score alike).
+            let outer = eye_corners::sclera_tip(&valley, &fit, theta, subject_left);
+            let inner = eye_corners::lid_line_end(&valley, &fit, theta, !subject_left);
+            let (outer_corner, inner_corner) = if subject_left {
+                (&mut fit.corner_right, &mut fit.corner_left)
+            } else {
+                (&mut fit.corner_left, &mut fit.corner_right)
+            };
+            for (corner, measured) in [(outer_corner, outer), (inner_corner, inner)] {
+                if let Some(p) = measured {
+                    *corner = [0.5 * (corner[0] + p[0]), 0.5 * (corner[1] + p[1])];
+                }
             }
         }
         let q = (0.3 + fit.quality).clamp(0.2, 0.8);
