@@ -4,10 +4,12 @@
 //! their 512-vertex / 878-triangle mesh and 512² texture, their per-frame
 //! deformation and moving light, and the same share of the frame covered.
 //!
-//! Differences, all of them more work for us: we light each vertex by eq. 6.1
-//! every frame (their shader does the same diffuse sum), our textured mode
-//! multiplies the bilinear texel by the vertex light and picks a mip level,
-//! where theirs writes the texel alone from level 0 (GL_LINEAR).
+//! Differences: we light each vertex by eq. 6.1 every frame (their shader
+//! does the same diffuse sum), and we pick a mip level per triangle where
+//! they sample level 0 (GL_LINEAR). Their textured mode writes the bilinear
+//! texel alone (decal): that is our `textured_unlit` case
+//! (`Lighting::unlit`). Our `textured` case also multiplies the texel by the
+//! vertex light, which is more work than theirs.
 //!
 //! The data directory is `MIMIC_ANCHOR_DATA`, else
 //! `../shared/tools/render-anchors/data` (where their `gen_mesh` writes it);
@@ -17,7 +19,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use mimic::render::anchor_mesh::{AnchorScene, COVERAGE};
-use mimic::render::{FrameEncoder, ImageFormat, RenderMode, Renderer};
+use mimic::render::{FrameEncoder, ImageFormat, Lighting, RenderMode, Renderer};
 use std::hint::black_box;
 use std::path::PathBuf;
 
@@ -39,16 +41,24 @@ fn bench_anchor(c: &mut Criterion) {
             "anchor mesh at {size}²: camera fill {fill:.3} covers {:.1} % of the frame",
             covered * 100.0
         );
-        for mode in [RenderMode::Gouraud, RenderMode::Textured] {
+        let cases = [
+            ("gouraud", RenderMode::Gouraud, false),
+            ("textured", RenderMode::Textured, false),
+            ("textured_unlit", RenderMode::Textured, true),
+        ];
+        for (name, mode, unlit) in cases {
             let mut opts = scene.options(mode, fill);
+            if unlit {
+                opts.lighting = Lighting::unlit();
+            }
             let mut renderer = Renderer::new(size, size);
             if let Some(dir) = std::env::var_os("MIMIC_ANCHOR_PNG") {
-                let path = PathBuf::from(dir).join(format!("anchor-{}-{size}.png", mode.name()));
+                let path = PathBuf::from(dir).join(format!("anchor-{name}-{size}.png"));
                 let frame = renderer.render(&scene.model, &scene.posed, &opts);
                 frame.to_image().save(&path).expect("writes the PNG");
             }
             let mut frame = 0u32;
-            group.bench_function(BenchmarkId::new(mode.name(), size), |b| {
+            group.bench_function(BenchmarkId::new(name, size), |b| {
                 b.iter(|| {
                     frame = frame.wrapping_add(1);
                     scene.animate(frame, &mut opts);

@@ -26,6 +26,9 @@ fn main() {
         let mut scene = anchor_mesh::AnchorScene::load(dir.as_ref()).expect("anchor data");
         let (fill, _) = scene.fill_for_coverage(size, anchor_mesh::COVERAGE);
         let mut o = scene.options(mode, fill);
+        if std::env::var_os("MIMIC_UNLIT").is_some() {
+            o.lighting = Lighting::unlit();
+        }
         Box::new(move |r, f| {
             scene.animate(f, &mut o);
             std::hint::black_box(r.render(&scene.model, &scene.posed, &o).rgba[0]);

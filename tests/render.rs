@@ -10,7 +10,9 @@ use mimic::face::generic::{builtin, Lod};
 use mimic::face::{FaceModel, Region};
 use mimic::pose::{FaceState, PosedFace, Poser};
 use mimic::render::camera::ViewTransform;
-use mimic::render::{Camera, Frame, Framing, RenderMode, RenderOptions, Renderer, Texture};
+use mimic::render::{
+    Camera, Frame, Framing, Lighting, RenderMode, RenderOptions, Renderer, Texture,
+};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -283,6 +285,40 @@ fn texture_is_upright_and_not_mirrored() {
     assert_eq!(dominant(at(0.7, 0.8)), "green", "upper image-right");
     assert_eq!(dominant(at(0.3, 0.2)), "blue", "lower image-left");
     assert_eq!(dominant(at(0.7, 0.2)), "yellow", "lower image-right");
+}
+
+#[test]
+fn unlit_textured_faces_show_the_texture_unchanged() {
+    let model = face();
+    let posed = pose(&model, Some("surprise"));
+    let colour = [200, 120, 60, 255];
+    let mut o = options(RenderMode::Textured);
+    o.texture = Some(Arc::new(Texture::solid(colour)));
+    o.draw_eyes = false;
+    let mut r = Renderer::new(128, 128);
+    for yaw in [0.0, 35.0, -70.0] {
+        o.camera = Camera::default().with_yaw(yaw);
+        o.lighting = Lighting::unlit();
+        let face_pixels: Vec<[u8; 4]> = r
+            .render(&model, &posed, &o)
+            .rgba
+            .chunks(4)
+            .map(|p| [p[0], p[1], p[2], p[3]])
+            .filter(|p| *p != o.background)
+            .collect();
+        assert!(face_pixels.len() > 2000, "yaw {yaw}: the face is drawn");
+        let off = face_pixels.iter().filter(|p| **p != colour).count();
+        assert_eq!(off, 0, "yaw {yaw}: unlit pixels equal the texel");
+        // Lit, the same face is shaded: darker than the texel, never brighter.
+        o.lighting = Lighting::portrait();
+        let lit = r.render(&model, &posed, &o);
+        let mut darker = 0;
+        for p in lit.rgba.chunks(4).filter(|p| p[..3] != o.background[..3]) {
+            assert!((0..3).all(|c| p[c] <= colour[c]), "yaw {yaw}: {p:?}");
+            darker += usize::from(p[0] < colour[0] - 20);
+        }
+        assert!(darker > 1000, "yaw {yaw}: lit pixels are shaded ({darker})");
+    }
 }
 
 #[test]

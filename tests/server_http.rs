@@ -247,6 +247,38 @@ async fn models_round_trip_and_survive_a_restart() {
     .await;
     assert_eq!(status, 400);
     is_problem(&headers, &body, 400);
+    // Unlit textured frames are brighter than lit ones (no shading on top of
+    // the model's colour), and an unknown lighting is refused.
+    let mut means = Vec::new();
+    for lighting in ["portrait", "unlit"] {
+        let (status, _, img) = http(
+            server.addr,
+            "GET",
+            &format!("/v1/models/{id}/render?width=64&height=64&mode=textured&lighting={lighting}"),
+            "",
+            b"",
+        )
+        .await;
+        assert_eq!(status, 200, "lighting={lighting}");
+        let px = image::load_from_memory(&img).unwrap().to_rgba8();
+        let centre: u32 = [px.get_pixel(32, 30).0, px.get_pixel(28, 36).0]
+            .iter()
+            .map(|p| p[0] as u32 + p[1] as u32 + p[2] as u32)
+            .sum();
+        means.push(centre);
+    }
+    assert!(means[1] > means[0], "unlit is brighter: {means:?}");
+    let (status, headers, body) = http(
+        server.addr,
+        "GET",
+        &format!("/v1/models/{id}/render?lighting=disco"),
+        "",
+        b"",
+    )
+    .await;
+    assert_eq!(status, 400);
+    is_problem(&headers, &body, 400);
+    assert!(String::from_utf8_lossy(&body).contains("unlit"));
     let (status, _, body) = http(
         server.addr,
         "GET",

@@ -7,7 +7,9 @@ use super::pose::{state_from_args, PoseArgs};
 use super::CliError;
 use crate::face::FaceModel;
 use crate::pose::{rigid, FaceState, Poser};
-use crate::render::{Camera, FrameEncoder, ImageFormat, RenderMode, RenderOptions, Renderer};
+use crate::render::{
+    Camera, FrameEncoder, ImageFormat, Lighting, RenderMode, RenderOptions, Renderer,
+};
 use std::hint::black_box;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -39,6 +41,10 @@ pub struct RenderArgs {
     /// Texture image for the textured mode (PNG/JPEG/WebP).
     #[arg(long)]
     pub texture: Option<PathBuf>,
+    /// No lights: full light everywhere. The textured mode then shows the
+    /// texture as it is (a photo texture holds the person's own shading).
+    #[arg(long)]
+    pub unlit: bool,
     /// Frame size, WIDTHxHEIGHT.
     #[arg(long, default_value = "512x512", value_parser = parse_size)]
     pub size: (u32, u32),
@@ -100,6 +106,9 @@ fn options(
     state: &FaceState,
 ) -> Result<RenderOptions, CliError> {
     let mut opts = RenderOptions::with_mode(args.mode);
+    if args.unlit {
+        opts.lighting = Lighting::unlit();
+    }
     opts.camera = Camera {
         projection: if args.ortho {
             crate::render::Projection::Orthographic
@@ -165,6 +174,9 @@ pub struct BenchRenderArgs {
     /// Texture for the textured mode (default: a generated skin-like texture).
     #[arg(long)]
     pub texture: Option<PathBuf>,
+    /// No lights (as `mimic render --unlit`).
+    #[arg(long)]
+    pub unlit: bool,
     /// Frames to time (after 50 untimed warm-up frames).
     #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u32).range(1..=10_000_000))]
     pub frames: u32,
@@ -173,6 +185,9 @@ pub struct BenchRenderArgs {
 pub fn bench(args: BenchRenderArgs) -> Result<(), CliError> {
     let model = crate::face::source::load_model(&args.model)?;
     let mut opts = RenderOptions::with_mode(args.mode);
+    if args.unlit {
+        opts.lighting = Lighting::unlit();
+    }
     opts.texture = Some(Arc::new(match &args.texture {
         Some(p) => crate::render::Texture::load(p)
             .map_err(|e| format!("--texture {}: {e}", p.display()))?,

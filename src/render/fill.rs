@@ -9,9 +9,9 @@
 use super::light::{Lighting, Material};
 use super::raster::{self, screen_area2, Target};
 use super::spans::{DepthSpan, FlatSpan, GouraudSpan};
-use super::tex_spans::{AffineSpan, Grey, PerspectiveSpan, Rgb};
+use super::tex_spans::{AffineSpan, Decal, Grey, PerspectiveSpan, Rgb};
 use super::texture::Texture;
-use super::ScreenVertex;
+use super::{ScreenVertex, LIGHT_FULL};
 use glam::{Vec2, Vec3};
 
 /// The three screen vertices of a triangle, if all its indices are below `n`.
@@ -198,32 +198,52 @@ pub(super) fn textured(
         // down; see `Texels::sample`).
         let texel = uv.map(|t| [t.x * tw + 0.5, (1.0 - t.y) * th + 0.5]);
         let w = vs.map(|v| v.w_inv);
-        let grey = vs.iter().all(|v| {
-            let l = light(v);
-            l[0] == l[1] && l[1] == l[2]
-        });
+        let lights = vs.map(light);
+        let kind = if lights.iter().all(|l| *l == [LIGHT_FULL; 3]) {
+            LightKind::Decal
+        } else if lights.iter().all(|l| l[0] == l[1] && l[1] == l[2]) {
+            LightKind::Grey
+        } else {
+            LightKind::Rgb
+        };
+        let grey = |k: usize| lights[k][0];
         let affine = affine_error_bound(texel, w) <= AFFINE_TEXEL_ERROR;
-        match (affine, grey) {
-            (true, true) => {
-                let attr = [0, 1, 2].map(|k| [vs[k].q, texel[k][0], texel[k][1], light(vs[k])[0]]);
-                raster::triangle_fixed(t, p, attr, &AffineSpan(level, Grey));
-            }
-            (true, false) => {
-                let attr = [0, 1, 2].map(|k| {
-                    let l = light(vs[k]);
-                    [vs[k].q, texel[k][0], texel[k][1], l[0], l[1], l[2]]
-                });
-                raster::triangle_fixed(t, p, attr, &AffineSpan(level, Rgb));
-            }
-            (false, grey) => {
-                // Texel positions over w, and 1/w: linear in screen space.
-                let persp = [0, 1, 2].map(|k| [texel[k][0] * w[k], texel[k][1] * w[k], w[k]]);
-                if grey {
-                    let attr = [0, 1, 2].map(|k| [vs[k].q, light(vs[k])[0]]);
-                    raster::triangle_mixed(t, p, attr, persp, &PerspectiveSpan(level, Grey));
-                } else {
+        if affine {
+            let tex = |k: usize| [vs[k].q, texel[k][0], texel[k][1]];
+            match kind {
+                LightKind::Decal => {
+                    raster::triangle_fixed(t, p, [0, 1, 2].map(tex), &AffineSpan(level, Decal))
+                }
+                LightKind::Grey => {
                     let attr = [0, 1, 2].map(|k| {
-                        let l = light(vs[k]);
+                        let [q, x, y] = tex(k);
+                        [q, x, y, grey(k)]
+                    });
+                    raster::triangle_fixed(t, p, attr, &AffineSpan(level, Grey));
+                }
+                LightKind::Rgb => {
+                    let attr = [0, 1, 2].map(|k| {
+                        let ([q, x, y], l) = (tex(k), lights[k]);
+                        [q, x, y, l[0], l[1], l[2]]
+                    });
+                    raster::triangle_fixed(t, p, attr, &AffineSpan(level, Rgb));
+                }
+            }
+        } else {
+            // Texel positions over w, and 1/w: linear in screen space.
+            let persp = [0, 1, 2].map(|k| [texel[k][0] * w[k], texel[k][1] * w[k], w[k]]);
+            match kind {
+                LightKind::Decal => {
+                    let attr = [0, 1, 2].map(|k| [vs[k].q]);
+                    raster::triangle_mixed(t, p, attr, persp, &PerspectiveSpan(level, Decal));
+                }
+                LightKind::Grey => {
+                    let attr = [0, 1, 2].map(|k| [vs[k].q, grey(k)]);
+                    raster::triangle_mixed(t, p, attr, persp, &PerspectiveSpan(level, Grey));
+                }
+                LightKind::Rgb => {
+                    let attr = [0, 1, 2].map(|k| {
+                        let l = lights[k];
                         [vs[k].q, l[0], l[1], l[2]]
                     });
                     raster::triangle_mixed(t, p, attr, persp, &PerspectiveSpan(level, Rgb));
@@ -231,6 +251,16 @@ pub(super) fn textured(
             }
         }
     }
+}
+
+/// Which span shader lights a textured triangle: the cheapest that gives
+/// the same pixels.
+enum LightKind {
+    /// Full light at all three vertices: the texel as it is.
+    Decal,
+    /// The same factor for every channel at each vertex.
+    Grey,
+    Rgb,
 }
 
 #[cfg(test)]

@@ -108,6 +108,17 @@ impl Lighting {
         }
     }
 
+    /// No light sources and a white global ambient: every surface gets full
+    /// light. In the textured mode this shows the texture as it is (a photo
+    /// texture already holds the person's own shading), and the renderer
+    /// then skips the per-pixel multiplication.
+    pub fn unlit() -> Lighting {
+        Lighting {
+            global_ambient: Vec3::ONE,
+            lights: Vec::new(),
+        }
+    }
+
     /// Eq. 6.1 for one surface point with unit normal `n` (view space),
     /// linear RGB, not clamped.
     #[inline]

@@ -631,11 +631,16 @@ fn rgba8(c: Vec3) -> [u8; 4] {
     [c[0], c[1], c[2], 255]
 }
 
-/// Lighting factor for texture modulation: 256 = unchanged texel; at most
-/// 255.5, whose integer part 255 leaves a texel unchanged but for rounding
-/// (a lit texel never gets brighter than the photo).
+/// The light factor of full light (1 in every channel): the largest a vertex
+/// gets. A textured triangle with it at all three vertices is drawn without
+/// the multiplication (the texel unchanged); elsewhere the factor's integer
+/// part 255 scales a texel by 255/256.
+const LIGHT_FULL: f32 = 255.5;
+
+/// Lighting factor for texture modulation (256 = unchanged texel), at most
+/// [`LIGHT_FULL`], so a lit texel never gets brighter than the photo.
 #[inline]
 fn light_factor(c: Vec3) -> [f32; 3] {
-    let c = c.clamp(Vec3::ZERO, Vec3::ONE) * 255.5;
+    let c = c.clamp(Vec3::ZERO, Vec3::ONE) * LIGHT_FULL;
     [c.x, c.y, c.z]
 }

@@ -2,8 +2,9 @@
 //! slivers, and textured spans on tiny textures.
 
 use super::*;
+use crate::render::raster_math::test_uniform;
 use crate::render::spans::{FlatSpan, GouraudSpan};
-use crate::render::tex_spans::{PerspectiveSpan, Rgb};
+use crate::render::tex_spans::{Decal, Grey, Light, PerspectiveSpan, Rgb};
 use crate::render::texture::Texture;
 
 /// A cleared `w × h` frame's buffers.
@@ -92,6 +93,22 @@ fn textured_spans_sample_one_texel_textures_and_wild_coordinates() {
             &PerspectiveSpan(&tex.levels()[0], Rgb),
         );
         assert_eq!(&bufs.rgba[0..4], &[199, 99, 49, 255], "uv {uv}");
+    }
+}
+
+#[test]
+fn decal_texels_are_the_grey_light_at_factor_one() {
+    // Bilinear sums of random texels at random positions: the decal bytes
+    // equal the grey light at factor 256 (texel unchanged), which the lit
+    // path never reaches (its factors stay below 256).
+    let mut rng = test_uniform(7);
+    let rgba: Vec<u8> = (0..16 * 16 * 4).map(|_| rng(0.0, 255.99) as u8).collect();
+    let tex = Texture::from_rgba(16, 16, &rgba).unwrap();
+    let texels = tex.levels()[0].texels();
+    for _ in 0..2000 {
+        let (x, y) = (rng(0.0, 16.99), rng(0.0, 16.99));
+        let sum = texels.sample_sum((x * 65536.0) as u32, (y * 65536.0) as u32);
+        assert_eq!(Decal::modulate(sum, []), Grey::modulate(sum, [256 << 16]));
     }
 }
 

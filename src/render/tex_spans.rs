@@ -18,20 +18,33 @@
 
 use super::raster::{clamp_or_lo, round_i32, FixedShader, MixedShader};
 use super::spans::{tagged, DEPTH_RANGE, DEPTH_SCALE, FIX};
-use super::texture::MipLevel;
+use super::texture::{filtered, MipLevel};
 
 /// A light factor in 16.16: 0 (black) up to 256 (texel unchanged).
 const LIGHT_RANGE: (f32, f32) = (0.0, 256.0);
 
 /// How a texel is lit by `L` light factors.
 pub(crate) trait Light<const L: usize> {
-    /// A texel in 16-bit lanes (see `MipLevel::sample_wide`) times the light
-    /// factors (16.16, below 256): red, green and blue.
-    fn modulate(c: u64, l: [i32; L]) -> [u8; 3];
+    /// A bilinear sum (see `Texels::sample_sum`) times the light factors
+    /// (16.16, below 256): red, green and blue.
+    fn modulate(sum: u64, l: [i32; L]) -> [u8; 3];
 }
+
+/// No light factor: the texel as it is (a triangle lit at full strength at
+/// its three vertices, such as every triangle under `Lighting::unlit`).
+pub(crate) struct Decal;
 
 /// One light factor for all channels.
 pub(crate) struct Grey;
+
+impl Light<0> for Decal {
+    /// The bytes straight out of the sum's lanes (the byte above each is
+    /// the dropped fraction, so no mask is needed).
+    #[inline(always)]
+    fn modulate(sum: u64, _: [i32; 0]) -> [u8; 3] {
+        [(sum >> 8) as u8, (sum >> 24) as u8, (sum >> 40) as u8]
+    }
+}
 
 /// A light factor per channel (red, green, blue).
 pub(crate) struct Rgb;
@@ -39,7 +52,8 @@ pub(crate) struct Rgb;
 impl Light<1> for Grey {
     /// One multiplication for the four lanes (each stays below 255·255 < 2¹⁶).
     #[inline(always)]
-    fn modulate(c: u64, l: [i32; 1]) -> [u8; 3] {
+    fn modulate(sum: u64, l: [i32; 1]) -> [u8; 3] {
+        let c = filtered(sum);
         // Lane i's result ends up in byte 2i + 1.
         let m = c * (l[0] as u64 >> 16);
         [(m >> 8) as u8, (m >> 24) as u8, (m >> 40) as u8]
@@ -48,8 +62,8 @@ impl Light<1> for Grey {
 
 impl Light<3> for Rgb {
     #[inline(always)]
-    fn modulate(c: u64, l: [i32; 3]) -> [u8; 3] {
-        let c = c as usize;
+    fn modulate(sum: u64, l: [i32; 3]) -> [u8; 3] {
+        let c = filtered(sum) as usize;
         let mr = (c & 0xff) * (l[0] as usize >> 16);
         let mg = ((c >> 16) & 0xff) * (l[1] as usize >> 16);
         let mb = ((c >> 32) & 0xff) * (l[2] as usize >> 16);
@@ -111,7 +125,7 @@ fn pixels<const L: usize, K: Light<L>>(
         let z = tagged(w.q, epoch);
         if z > depth[i] {
             depth[i] = z;
-            let c = texels.sample(w.x as u32, w.y as u32);
+            let c = texels.sample_sum(w.x as u32, w.y as u32);
             let [r, g, b] = K::modulate(c, w.l);
             rgba[4 * i..4 * i + 4].copy_from_slice(&[r, g, b, 255]);
         }
@@ -341,5 +355,6 @@ macro_rules! light_shaders {
     };
 }
 
+light_shaders!(Decal, 0, 3, 1);
 light_shaders!(Grey, 1, 4, 2);
 light_shaders!(Rgb, 3, 6, 4);

@@ -160,6 +160,14 @@ impl Texels<'_> {
     /// (height) plus one.
     #[inline(always)]
     pub(crate) fn sample(self, px: u32, py: u32) -> u64 {
+        filtered(self.sample_sum(px, py))
+    }
+
+    /// The weighted sum behind [`Texels::sample`]: each 16-bit lane holds
+    /// its channel times 256 (below 2¹⁶), fraction bits not yet dropped, so a
+    /// caller that only takes bytes out of it can skip the mask.
+    #[inline(always)]
+    pub(crate) fn sample_sum(self, px: u32, py: u32) -> u64 {
         let (ax, ay) = ((px >> 8 & 255) as u64, (py >> 8 & 255) as u64);
         let w11 = (ax * ay + 128) >> 8;
         let (w01, w10) = (ax - w11, ay - w11);
@@ -170,8 +178,14 @@ impl Texels<'_> {
         let block = &self.texels[i0..i0 + s + 2];
         let top = block[0] * w00 + block[1] * w01;
         let bottom = block[s] * w10 + block[s + 1] * w11;
-        ((top + bottom) >> 8) & LANES
+        top + bottom
     }
+}
+
+/// A [`Texels::sample_sum`] as the filtered texel, a byte per 16-bit lane.
+#[inline(always)]
+pub(crate) fn filtered(sum: u64) -> u64 {
+    (sum >> 8) & LANES
 }
 
 /// The low byte of each 16-bit lane.

@@ -395,6 +395,8 @@ pub struct PoseQuery {
     /// `pitch,yaw,roll` in degrees.
     pub head: Option<String>,
     pub mode: Option<String>,
+    /// `portrait` (default) or `unlit` (no lights: the texture as it is).
+    pub lighting: Option<String>,
     pub width: Option<u32>,
     pub height: Option<u32>,
     /// `png` (default), `jpeg` or `jpeg:Q`.
@@ -557,6 +559,15 @@ async fn render(
             .map_err(|e: crate::render::ParseModeError| Problem::bad_request(e.to_string()))?,
         None => RenderMode::Gouraud,
     };
+    let lighting = match q.lighting.as_deref() {
+        None | Some("portrait") => crate::render::Lighting::portrait(),
+        Some("unlit") => crate::render::Lighting::unlit(),
+        Some(other) => {
+            return Err(Problem::bad_request(format!(
+                "lighting {other:?}: expected portrait or unlit"
+            )))
+        }
+    };
     let format: ImageFormat = match q.format.as_deref() {
         None => ImageFormat::Png,
         Some(f) => match f.parse() {
@@ -575,6 +586,7 @@ async fn render(
         let posed = poser.pose(&m.model, &face);
         let mut opts = crate::render::RenderOptions::with_mode(mode);
         opts.texture = m.texture.clone();
+        opts.lighting = lighting;
         let mut r = Renderer::new(w, h);
         let frame = r.render(&m.model, posed, &opts);
         let out = FrameEncoder::new()

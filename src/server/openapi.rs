@@ -65,6 +65,11 @@ pub fn document() -> Value {
         "render mode (default gouraud)",
     ));
     render_params.push(q(
+        "lighting",
+        json!({"enum": ["portrait", "unlit"]}),
+        "portrait (default) or unlit: no lights, the texture as it is",
+    ));
+    render_params.push(q(
         "width",
         json!({"type": "integer", "minimum": 1, "maximum": 2048}),
         "default 512",
