@@ -55,7 +55,7 @@ impl Light<1> for Grey {
     fn modulate(sum: u64, l: [i32; 1]) -> [u8; 3] {
         let c = filtered(sum);
         // Lane i's result ends up in byte 2i + 1.
-        let m = c * (l[0] as u64 >> 16);
+        let m = c * (l[0] as u32 >> 16) as u64;
         [(m >> 8) as u8, (m >> 24) as u8, (m >> 40) as u8]
     }
 }
@@ -64,9 +64,9 @@ impl Light<3> for Rgb {
     #[inline(always)]
     fn modulate(sum: u64, l: [i32; 3]) -> [u8; 3] {
         let c = filtered(sum) as usize;
-        let mr = (c & 0xff) * (l[0] as usize >> 16);
-        let mg = ((c >> 16) & 0xff) * (l[1] as usize >> 16);
-        let mb = ((c >> 32) & 0xff) * (l[2] as usize >> 16);
+        let mr = (c & 0xff) * (l[0] as u32 >> 16) as usize;
+        let mg = ((c >> 16) & 0xff) * (l[1] as u32 >> 16) as usize;
+        let mb = ((c >> 32) & 0xff) * (l[2] as u32 >> 16) as usize;
         [(mr >> 8) as u8, (mg >> 8) as u8, (mb >> 8) as u8]
     }
 }
