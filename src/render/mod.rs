@@ -22,7 +22,10 @@
 //!   measured 4–18× slower than a plain rasterizer for this mesh
 //!   (render-anchors RESULTS.md §1).
 //! - Lighting follows thesis eq. 6.1 ([`light`]) per vertex (Gouraud, and the
-//!   light factor the texture is multiplied by) or per triangle (flat).
+//!   light factor the texture is multiplied by) or per triangle (flat). A
+//!   textured triangle in full light at all three vertices (every triangle
+//!   under [`Lighting::unlit`]) writes the bilinear texel unchanged, without
+//!   the per-pixel multiplication.
 //! - Faces are drawn two-sided by default: a triangle seen from behind is lit
 //!   with its normal reversed, as OpenGL's two-sided lighting. Facing is decided
 //!   from the triangle's winding on screen, so a mirrored half-face mesh whose
