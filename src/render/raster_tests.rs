@@ -97,19 +97,60 @@ fn textured_spans_sample_one_texel_textures_and_wild_coordinates() {
 }
 
 #[test]
-fn decal_texels_are_the_grey_light_at_factor_one() {
-    // Bilinear sums of random texels at random positions: the decal bytes
-    // equal the grey light at factor 256 (texel unchanged), which the lit
-    // path never reaches (its factors stay below 256).
+fn decal_and_lit_texels_match_exact_bilinear_filtering() {
+    // Random texels (the worst case: neighbours far apart) at random
+    // positions, against bilinear filtering in floating point: the decal
+    // texel and the grey-lit texel (light folded into the weights) stay
+    // within a few levels of exact, and within rounding of it on average.
     let mut rng = test_uniform(7);
-    let rgba: Vec<u8> = (0..16 * 16 * 4).map(|_| rng(0.0, 255.99) as u8).collect();
-    let tex = Texture::from_rgba(16, 16, &rgba).unwrap();
+    let n = 16usize;
+    let rgba: Vec<u8> = (0..n * n * 4).map(|_| rng(0.0, 255.99) as u8).collect();
+    let tex = Texture::from_rgba(n as u32, n as u32, &rgba).unwrap();
     let texels = tex.levels()[0].texels();
-    for _ in 0..2000 {
+    // Padded texel (col, row), 0 = the padding before the first: clamped.
+    let at = |col: usize, row: usize, c: usize| {
+        let (x, y) = (col.clamp(1, n) - 1, row.clamp(1, n) - 1);
+        rgba[(y * n + x) * 4 + c] as f32
+    };
+    let (mut worst, mut total) = ([0f32; 2], [0f64; 2]);
+    let samples = 20_000;
+    for _ in 0..samples {
         let (x, y) = (rng(0.0, 16.99), rng(0.0, 16.99));
-        let sum = texels.sample_sum((x * 65536.0) as u32, (y * 65536.0) as u32);
-        assert_eq!(Decal::modulate(sum, []), Grey::modulate(sum, [256 << 16]));
+        let (px, py) = ((x * 65536.0) as u32, (y * 65536.0) as u32);
+        let (fx, fy) = (
+            (px >> 8 & 255) as f32 / 256.0,
+            (py >> 8 & 255) as f32 / 256.0,
+        );
+        let (cx, cy) = ((px >> 16) as usize, (py >> 16) as usize);
+        let light = rng(0.0, 255.99) as i32;
+        let decal = Decal::texel(texels, px, py, []);
+        let lit = Grey::texel(texels, px, py, [light << 16]);
+        for c in 0..3 {
+            let exact = (1.0 - fy) * ((1.0 - fx) * at(cx, cy, c) + fx * at(cx + 1, cy, c))
+                + fy * ((1.0 - fx) * at(cx, cy + 1, c) + fx * at(cx + 1, cy + 1, c));
+            let errors = [
+                decal[c] as f32 - exact,
+                lit[c] as f32 - exact * light as f32 / 256.0,
+            ];
+            for k in 0..2 {
+                worst[k] = worst[k].max(errors[k].abs());
+                total[k] += errors[k].abs() as f64;
+            }
+        }
     }
+    let mean = total.map(|t| t / (3 * samples) as f64);
+    assert!(
+        worst[0] <= 2.0 && mean[0] < 0.55,
+        "decal: worst {} mean {}",
+        worst[0],
+        mean[0]
+    );
+    assert!(
+        worst[1] <= 3.0 && mean[1] < 0.6,
+        "lit: worst {} mean {}",
+        worst[1],
+        mean[1]
+    );
 }
 
 #[test]

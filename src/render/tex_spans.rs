@@ -18,16 +18,17 @@
 
 use super::raster::{clamp_or_lo, round_i32, FixedShader, MixedShader};
 use super::spans::{tagged, DEPTH_RANGE, DEPTH_SCALE, FIX};
-use super::texture::{filtered, MipLevel};
+use super::texture::{filtered, MipLevel, Texels};
 
 /// A light factor in 16.16: 0 (black) up to 256 (texel unchanged).
 const LIGHT_RANGE: (f32, f32) = (0.0, 256.0);
 
-/// How a texel is lit by `L` light factors.
+/// How a texel is sampled and lit by `L` light factors.
 pub(crate) trait Light<const L: usize> {
-    /// A bilinear sum (see `Texels::sample_sum`) times the light factors
-    /// (16.16, below 256): red, green and blue.
-    fn modulate(sum: u64, l: [i32; L]) -> [u8; 3];
+    /// The bilinear texel at padded position (`x`, `y`) (16.16, see
+    /// `Texels::sample`) times the light factors (16.16, below 256): red,
+    /// green and blue.
+    fn texel(texels: Texels<'_>, x: u32, y: u32, l: [i32; L]) -> [u8; 3];
 }
 
 /// No light factor: the texel as it is (a triangle lit at full strength at
@@ -37,33 +38,36 @@ pub(crate) struct Decal;
 /// One light factor for all channels.
 pub(crate) struct Grey;
 
-impl Light<0> for Decal {
-    /// The bytes straight out of the sum's lanes (the byte above each is
-    /// the dropped fraction, so no mask is needed).
-    #[inline(always)]
-    fn modulate(sum: u64, _: [i32; 0]) -> [u8; 3] {
-        [(sum >> 8) as u8, (sum >> 24) as u8, (sum >> 40) as u8]
-    }
-}
-
 /// A light factor per channel (red, green, blue).
 pub(crate) struct Rgb;
 
-impl Light<1> for Grey {
-    /// One multiplication for the four lanes (each stays below 255·255 < 2¹⁶).
+/// The bytes of a weighted sum whose lanes hold channel × 256: straight out
+/// of the lanes (the byte below each is the dropped fraction, no mask).
+#[inline(always)]
+fn lane_bytes(sum: u64) -> [u8; 3] {
+    [(sum >> 8) as u8, (sum >> 24) as u8, (sum >> 40) as u8]
+}
+
+impl Light<0> for Decal {
     #[inline(always)]
-    fn modulate(sum: u64, l: [i32; 1]) -> [u8; 3] {
-        let c = filtered(sum);
-        // Lane i's result ends up in byte 2i + 1.
-        let m = c * (l[0] as u32 >> 16) as u64;
-        [(m >> 8) as u8, (m >> 24) as u8, (m >> 40) as u8]
+    fn texel(texels: Texels<'_>, x: u32, y: u32, _: [i32; 0]) -> [u8; 3] {
+        lane_bytes(texels.sample_sum(x, y))
+    }
+}
+
+impl Light<1> for Grey {
+    /// The light folded into the bilinear weights (`Texels::sample_lit`):
+    /// no multiplication after filtering.
+    #[inline(always)]
+    fn texel(texels: Texels<'_>, x: u32, y: u32, l: [i32; 1]) -> [u8; 3] {
+        lane_bytes(texels.sample_lit(x, y, (l[0] as u32 >> 16) as u64))
     }
 }
 
 impl Light<3> for Rgb {
     #[inline(always)]
-    fn modulate(sum: u64, l: [i32; 3]) -> [u8; 3] {
-        let c = filtered(sum) as usize;
+    fn texel(texels: Texels<'_>, x: u32, y: u32, l: [i32; 3]) -> [u8; 3] {
+        let c = filtered(texels.sample_sum(x, y)) as usize;
         let mr = (c & 0xff) * (l[0] as u32 >> 16) as usize;
         let mg = ((c >> 16) & 0xff) * (l[1] as u32 >> 16) as usize;
         let mb = ((c >> 32) & 0xff) * (l[2] as u32 >> 16) as usize;
@@ -125,8 +129,7 @@ fn pixels<const L: usize, K: Light<L>>(
         let z = tagged(w.q, epoch);
         if z > depth[i] {
             depth[i] = z;
-            let c = texels.sample_sum(w.x as u32, w.y as u32);
-            let [r, g, b] = K::modulate(c, w.l);
+            let [r, g, b] = K::texel(texels, w.x as u32, w.y as u32, w.l);
             rgba[4 * i..4 * i + 4].copy_from_slice(&[r, g, b, 255]);
         }
         w.q = w.q.wrapping_add(d.q);

@@ -172,6 +172,28 @@ impl Texels<'_> {
         let w11 = (ax * ay + 128) >> 8;
         let (w01, w10) = (ax - w11, ay - w11);
         let w00 = 256 + w11 - ax - ay;
+        self.weighted(px, py, [w00, w01, w10, w11])
+    }
+
+    /// As [`Texels::sample_sum`] with the light factor `light` (0–255, the
+    /// integer part of a 16.16 factor) folded into the weights: each lane is
+    /// the channel times `light` (the lit channel times 256). The factor
+    /// scales the vertical weights, which then split horizontally, so the
+    /// four weights still sum to exactly `light` and one multiplication per
+    /// texel both filters and lights all channels.
+    #[inline(always)]
+    pub(crate) fn sample_lit(self, px: u32, py: u32, light: u64) -> u64 {
+        let (ax, ay) = ((px >> 8 & 255) as u64, (py >> 8 & 255) as u64);
+        let bottom = (ay * light) >> 8;
+        let top = light - bottom;
+        let (w01, w11) = ((ax * top) >> 8, (ax * bottom) >> 8);
+        self.weighted(px, py, [top - w01, w01, bottom - w11, w11])
+    }
+
+    /// The 2×2 block at the integer part of the padded position, weighted
+    /// (top-left, top-right, bottom-left, bottom-right; at most 256 in all).
+    #[inline(always)]
+    fn weighted(self, px: u32, py: u32, [w00, w01, w10, w11]: [u64; 4]) -> u64 {
         let s = self.stride as usize;
         let i0 = (py >> 16) as usize * s + (px >> 16) as usize;
         // One bounds check for the 2×2 block.
