@@ -1,34 +1,15 @@
 //! `mimic pose`, `mimic export-generic` and `mimic bench pose` on the
 //! built-in face (no reference data needed).
 
+mod common;
+
+use common::cli::{mimic, ok};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn mimic(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mimic"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("mimic-engine-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
 
 fn vertices(path: &Path) -> Vec<[f32; 3]> {
     let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     serde_json::from_value(doc["vertices"].clone()).unwrap()
-}
-
-fn ok(out: &Output) {
-    assert!(
-        out.status.success(),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
 }
 
 #[test]
@@ -182,4 +163,8 @@ fn bench_pose_prints_medians() {
         text.contains("normal update") && text.contains("µs"),
         "{text}"
     );
+}
+
+fn tmp(name: &str) -> PathBuf {
+    common::cli::tmp("engine-cli", name)
 }

@@ -2,30 +2,10 @@
 //! built-in face: output formats and sizes, overlays, textures with and
 //! without lights, and clear errors for bad arguments.
 
+mod common;
+
+use common::cli::{mimic, ok};
 use std::path::PathBuf;
-use std::process::{Command, Output};
-
-fn mimic(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mimic"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("mimic-render-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
-
-fn ok(out: &Output) -> String {
-    assert!(
-        out.status.success(),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
 
 /// The pixels of `path` that are not the corner (background) colour.
 fn face_pixels(path: &PathBuf) -> (image::RgbaImage, Vec<[u8; 4]>) {
@@ -192,4 +172,8 @@ fn bench_render_reports_frame_rates() {
         assert!(l.contains("frames/s"), "{l}");
     }
     assert!(stdout.contains("64x64, 20 frames"), "{stdout}");
+}
+
+fn tmp(name: &str) -> PathBuf {
+    common::cli::tmp("render-cli", name)
 }

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod builtin;
+pub mod cli;
 
 use std::io::Write;
 use std::path::PathBuf;
