@@ -9,7 +9,7 @@
 use super::light::{Lighting, Material};
 use super::raster::{self, screen_area2, Target};
 use super::spans::{DepthSpan, FlatSpan, GouraudSpan};
-use super::tex_spans::{AffineSpan, Decal, Grey, PerspectiveSpan, Rgb};
+use super::tex_spans::{AffineSpan, Decal, Grey, PerspectiveSpan, Rgb, LINEAR_TEXEL_ERROR};
 use super::texture::Texture;
 use super::{ScreenVertex, LIGHT_FULL};
 use glam::{Vec2, Vec3};
@@ -143,7 +143,7 @@ fn footprint2(p: [[f32; 2]; 3], texel: [Vec2; 3], area2: f32) -> f32 {
 /// of the half-ranges), and at most max over edges |Δa||Δw| / 3 / min w
 /// (Σ_{i<j} μᵢμⱼ ≤ ⅓); the second is tighter when a and w change along
 /// different edges.
-const AFFINE_TEXEL_ERROR: f32 = 1.0 / 16.0;
+const AFFINE_TEXEL_ERROR: f32 = LINEAR_TEXEL_ERROR;
 
 /// An upper bound, in texels, on how far screen-linear texture coordinates
 /// stray from perspective-correct ones anywhere in a triangle with these

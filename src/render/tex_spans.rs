@@ -7,9 +7,10 @@
 //!   perspective-correct (the caller checks): texel positions are fixed-point
 //!   planes like every other attribute.
 //! - [`PerspectiveSpan`] divides the `f32` planes of x/w, y/w and 1/w at the
-//!   ends of every piece of at most [`TEX_PIECE`] pixels and steps linearly
-//!   between them (a span is one triangle's row, so the error is far below a
-//!   texel), which keeps divisions and float conversions out of the pixel loop.
+//!   ends of the span and steps linearly between them when that provably
+//!   stays within [`LINEAR_TEXEL_ERROR`] of perspective-correct (short spans,
+//!   mild perspective), else at the ends of every piece of [`TEX_PIECE`]
+//!   pixels. This keeps divisions and float conversions out of the pixel loop.
 //!
 //! Each comes with a grey light (one factor for all channels, the usual case
 //! with white lights) or a light per channel. Light factors are 16.16 values
@@ -158,8 +159,15 @@ fn texel_ranges(tex: &MipLevel) -> [(f32, f32); 2] {
 /// positions on this mip level as for [`AffineSpan`]) and 1/w.
 pub(crate) struct PerspectiveSpan<'t, K>(pub &'t MipLevel, pub K);
 
-/// Pixels between exact (perspective-divided) texture coordinates.
+/// Pixels between exact (perspective-divided) texture coordinates in a
+/// span that one piece would not draw closely enough.
 pub(crate) const TEX_PIECE: usize = 16;
+
+/// The largest error, in texels, that stepping texture coordinates linearly
+/// in screen space may add to perspective-correct ones: over a whole
+/// triangle (the affine spans, decided by the caller) or over a whole span
+/// (a perspective span drawn in one piece, see [`one_piece_suffices`]).
+pub(crate) const LINEAR_TEXEL_ERROR: f32 = 1.0 / 16.0;
 
 /// `1 / n` for the step counts of a piece (0 for 0).
 const INV_STEPS: [f32; TEX_PIECE + 1] = {
@@ -189,9 +197,14 @@ fn texel_at(tex: &MipLevel, (f, df): ([f32; 3], [f32; 3]), k: usize) -> (i32, i3
 /// The texel position and its step per pixel for a piece of `steps` steps
 /// from `start`.
 #[inline(always)]
-fn piece(start: (i32, i32), end: (i32, i32), steps: usize) -> PieceSetup {
-    let inv = INV_STEPS[steps];
+fn piece(start: (i32, i32), end: (i32, i32), steps: usize, whole: bool) -> PieceSetup {
+    let inv = if steps <= TEX_PIECE {
+        INV_STEPS[steps]
+    } else {
+        1.0 / steps as f32
+    };
     PieceSetup {
+        whole,
         x: start.0,
         y: start.1,
         dx: round_i32((end.0 - start.0) as f32 * inv),
@@ -201,11 +214,12 @@ fn piece(start: (i32, i32), end: (i32, i32), steps: usize) -> PieceSetup {
     }
 }
 
-/// A perspective span's texel start and step over its first piece (all of
-/// it when it has at most [`TEX_PIECE`] pixels), prepared before the row is
-/// drawn.
+/// A perspective span's texel start and step over its first piece (or all
+/// of it, see [`prepare`]), prepared before the row is drawn.
 #[derive(Clone, Copy, Default)]
 pub(crate) struct PieceSetup {
+    /// The piece is the whole span.
+    whole: bool,
     x: i32,
     y: i32,
     dx: i32,
@@ -227,17 +241,43 @@ fn piece_steps(n: usize, k0: usize) -> usize {
     }
 }
 
-/// The [`PieceSetup`] of a span of `n` (≥ 1) pixels.
+/// Whether texel positions stepped linearly from the exact one at a span's
+/// first pixel (`start`) to the exact one at its pixel `last` (`end`, both
+/// 16.16) stay within [`LINEAR_TEXEL_ERROR`] of perspective-correct ones.
+///
+/// Along a row, a texel coordinate is A/W with A (= a·W) and W (= 1/w)
+/// linear in screen space. At the fraction μ of the way from one end to the
+/// other, it differs from the straight line between the ends by
+/// μ(1 − μ)·Δa·ΔW / W(μ) (Δ: end minus start), which is at most
+/// |Δa|·|ΔW| / (4·min W). Non-finite or non-positive W answers no.
+#[inline(always)]
+fn one_piece_suffices(
+    start: (i32, i32),
+    end: (i32, i32),
+    (f, df): ([f32; 3], [f32; 3]),
+    last: usize,
+) -> bool {
+    let (w0, w1) = (f[2], f[2] + df[2] * last as f32);
+    let da = (end.0 - start.0).abs().max((end.1 - start.1).abs()) as f32 / FIX;
+    0.25 * da * (w1 - w0).abs() <= LINEAR_TEXEL_ERROR * w0.min(w1)
+}
+
+/// The [`PieceSetup`] of a span of `n` (≥ 1) pixels: the whole span in one
+/// piece when it has at most [`TEX_PIECE`] + 1 pixels or one piece is close
+/// enough, else its first piece of [`TEX_PIECE`] steps.
 #[inline(always)]
 fn prepare(tex: &MipLevel, n: usize, fs: ([f32; 3], [f32; 3])) -> PieceSetup {
-    let steps = piece_steps(n.max(1), 0);
+    let last = n.max(1) - 1;
     let start = texel_at(tex, fs, 0);
-    let end = if steps == 0 {
-        start
+    if last == 0 {
+        return piece(start, start, 0, true);
+    }
+    let end = texel_at(tex, fs, last);
+    if last <= TEX_PIECE || one_piece_suffices(start, end, fs, last) {
+        piece(start, end, last, true)
     } else {
-        texel_at(tex, fs, steps)
-    };
-    piece(start, end, steps)
+        piece(start, texel_at(tex, fs, TEX_PIECE), TEX_PIECE, false)
+    }
 }
 
 /// Draws a perspective-correct span from its starting state `w` (texel
@@ -261,7 +301,7 @@ fn perspective<const L: usize, K: Light<L>>(
         (w.x, w.y, d.x, d.y) = (p.x, p.y, p.dx, p.dy);
     };
     set(&mut w, &mut d, first);
-    if n <= TEX_PIECE {
+    if first.whole {
         // One piece (most spans).
         pixels::<L, K>(tex, rgba, depth, epoch, &mut w, &d);
         return;
@@ -277,7 +317,7 @@ fn perspective<const L: usize, K: Light<L>>(
         let next = k0 + depth.len();
         let next_piece = (next < n).then(|| {
             let steps = piece_steps(n, next);
-            piece(end, texel_at(tex, fs, next + steps), steps)
+            piece(end, texel_at(tex, fs, next + steps), steps, false)
         });
         pixels::<L, K>(tex, rgba, depth, epoch, &mut w, &d);
         if let Some(p) = next_piece {
@@ -361,3 +401,58 @@ macro_rules! light_shaders {
 light_shaders!(Decal, 0, 3, 1);
 light_shaders!(Grey, 1, 4, 2);
 light_shaders!(Rgb, 3, 6, 4);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::raster_math::test_uniform;
+
+    /// A span's exact texel x at pixel `k` (x/w over 1/w), in texels.
+    fn exact_x((f, df): ([f32; 3], [f32; 3]), k: f32) -> f32 {
+        (f[0] + df[0] * k) / (f[2] + df[2] * k)
+    }
+
+    #[test]
+    fn one_piece_spans_stay_within_the_linear_texel_error() {
+        // Random long spans inside a 512² level (texel x and 1/w both
+        // varying), against perspective division at every pixel: whenever
+        // one piece is accepted, the straight line between the exact ends
+        // stays within the tolerance (plus 16.16 rounding).
+        let tex =
+            crate::render::texture::Texture::from_rgba(512, 512, &vec![0; 512 * 512 * 4]).unwrap();
+        let level = &tex.levels()[0];
+        let mut rng = test_uniform(11);
+        let (mut accepted, mut refused) = (0, 0);
+        for _ in 0..20_000 {
+            let n = rng(17.0, 400.0) as usize;
+            let last = (n - 1) as f32;
+            let (w0, w1) = (rng(0.2, 1.0), rng(0.2, 1.0));
+            let w1 = w0 + (w1 - w0) * rng(0.0, 0.05);
+            let (a0, a1) = (rng(2.0, 500.0), rng(2.0, 500.0));
+            // x/w linear from a0·w0 to a1·w1; y constant.
+            let f = [a0 * w0, 100.0 * w0, w0];
+            let df = [
+                (a1 * w1 - a0 * w0) / last,
+                100.0 * (w1 - w0) / last,
+                (w1 - w0) / last,
+            ];
+            let fs = (f, df);
+            let (start, end) = (texel_at(level, fs, 0), texel_at(level, fs, n - 1));
+            if !one_piece_suffices(start, end, fs, n - 1) {
+                refused += 1;
+                continue;
+            }
+            accepted += 1;
+            let (s, e) = (start.0 as f32 / FIX, end.0 as f32 / FIX);
+            for k in 0..n {
+                let linear = s + (e - s) * k as f32 / last;
+                let err = (linear - exact_x(fs, k as f32)).abs();
+                assert!(err <= LINEAR_TEXEL_ERROR + 1e-3, "span {n}: {err} at {k}");
+            }
+        }
+        assert!(
+            accepted > 1000 && refused > 1000,
+            "{accepted} accepted, {refused} refused"
+        );
+    }
+}
