@@ -253,8 +253,8 @@ pub(super) fn textured(
     }
 }
 
-/// Which span shader lights a textured triangle: the cheapest that gives
-/// the same pixels.
+/// Which span shader lights a textured triangle: the cheapest its vertex
+/// lights allow.
 enum LightKind {
     /// Full light at all three vertices: the texel as it is.
     Decal,
