@@ -3,7 +3,8 @@
 //! (`cargo run --release --example rcount -- SIZE FRAMES MODE [OUT.png]`;
 //! with OUT.png the last frame is saved; with `MIMIC_ANCHOR_DATA=DIR` the
 //! render anchors' mesh is drawn instead, animated and framed as in
-//! `benches/render_anchor.rs`). Not part of the product.
+//! `benches/render_anchor.rs`, and `MIMIC_UNLIT=1` draws it under
+//! `Lighting::unlit`). Not part of the product.
 use mimic::render::*;
 /// Draws frame `f` of the chosen scene.
 type DrawFrame = dyn FnMut(&mut Renderer, u32);
