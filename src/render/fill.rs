@@ -7,10 +7,10 @@
 //! module does not project or light vertices.
 
 use super::light::{Lighting, Material};
-use super::raster::{self, screen_area2, Target};
+use super::raster::{self, screen_area2, FixedShader, MixedShader, Target};
 use super::spans::{DepthSpan, FlatSpan, GouraudSpan};
 use super::tex_spans::{AffineSpan, Decal, Grey, PerspectiveSpan, Rgb, LINEAR_TEXEL_ERROR};
-use super::texture::Texture;
+use super::texture::{MipLevel, Texture};
 use super::{ScreenVertex, LIGHT_FULL};
 use glam::{Vec2, Vec3};
 
@@ -193,74 +193,79 @@ pub(super) fn textured(
         let rho2 = footprint2(p, uv.map(|t| Vec2::new(t.x * tw0, t.y * th0)), d.area2);
         let level = &tex.levels()[tex.level_for(rho2)];
         let (tw, th) = (level.width() as f32, level.height() as f32);
-        let light = |v: &ScreenVertex| d.light(v);
         // Padded texel positions on this level (1 = first texel centre, y
         // down; see `Texels::sample`).
         let texel = uv.map(|t| [t.x * tw + 0.5, (1.0 - t.y) * th + 0.5]);
         let w = vs.map(|v| v.w_inv);
-        let lights = vs.map(light);
-        let kind = if lights.iter().all(|l| *l == [LIGHT_FULL; 3]) {
-            LightKind::Decal
-        } else if lights.iter().all(|l| l[0] == l[1] && l[1] == l[2]) {
-            LightKind::Grey
-        } else {
-            LightKind::Rgb
-        };
-        let grey = |k: usize| lights[k][0];
+        let lights = vs.map(|v| d.light(v));
         let affine = affine_error_bound(texel, w) <= AFFINE_TEXEL_ERROR;
-        if affine {
-            let tex = |k: usize| [vs[k].q, texel[k][0], texel[k][1]];
-            match kind {
-                LightKind::Decal => {
-                    raster::triangle_fixed(t, p, [0, 1, 2].map(tex), &AffineSpan(level, Decal))
-                }
-                LightKind::Grey => {
-                    let attr = [0, 1, 2].map(|k| {
-                        let [q, x, y] = tex(k);
-                        [q, x, y, grey(k)]
-                    });
-                    raster::triangle_fixed(t, p, attr, &AffineSpan(level, Grey));
-                }
-                LightKind::Rgb => {
-                    let attr = [0, 1, 2].map(|k| {
-                        let ([q, x, y], l) = (tex(k), lights[k]);
-                        [q, x, y, l[0], l[1], l[2]]
-                    });
-                    raster::triangle_fixed(t, p, attr, &AffineSpan(level, Rgb));
-                }
-            }
+        let tri = TexturedTriangle {
+            p,
+            level,
+            q: vs.map(|v| v.q),
+            texel,
+            w,
+            lights,
+            affine,
+        };
+        // The cheapest span shader the vertex lights allow.
+        if lights.iter().all(|l| *l == [LIGHT_FULL; 3]) {
+            tri.draw::<3, 1, _>(t, Decal);
+        } else if lights.iter().all(|l| l[0] == l[1] && l[1] == l[2]) {
+            tri.draw::<4, 2, _>(t, Grey);
         } else {
-            // Texel positions over w, and 1/w: linear in screen space.
-            let persp = [0, 1, 2].map(|k| [texel[k][0] * w[k], texel[k][1] * w[k], w[k]]);
-            match kind {
-                LightKind::Decal => {
-                    let attr = [0, 1, 2].map(|k| [vs[k].q]);
-                    raster::triangle_mixed(t, p, attr, persp, &PerspectiveSpan(level, Decal));
-                }
-                LightKind::Grey => {
-                    let attr = [0, 1, 2].map(|k| [vs[k].q, grey(k)]);
-                    raster::triangle_mixed(t, p, attr, persp, &PerspectiveSpan(level, Grey));
-                }
-                LightKind::Rgb => {
-                    let attr = [0, 1, 2].map(|k| {
-                        let l = lights[k];
-                        [vs[k].q, l[0], l[1], l[2]]
-                    });
-                    raster::triangle_mixed(t, p, attr, persp, &PerspectiveSpan(level, Rgb));
-                }
-            }
+            tri.draw::<6, 4, _>(t, Rgb);
         }
     }
 }
 
-/// Which span shader lights a textured triangle: the cheapest its vertex
-/// lights allow.
-enum LightKind {
-    /// Full light at all three vertices: the texel as it is.
-    Decal,
-    /// The same factor for every channel at each vertex.
-    Grey,
-    Rgb,
+/// One textured triangle ready for its span shader.
+struct TexturedTriangle<'a> {
+    p: [[f32; 2]; 3],
+    level: &'a MipLevel,
+    q: [f32; 3],
+    /// Padded texel positions on the level.
+    texel: [[f32; 2]; 3],
+    /// 1/w per vertex.
+    w: [f32; 3],
+    /// Light factors per vertex (red, green, blue).
+    lights: [[f32; 3]; 3],
+    /// Screen-linear texture coordinates are close enough.
+    affine: bool,
+}
+
+impl<'a> TexturedTriangle<'a> {
+    /// Draws with light kind `K`, whose spans take `A` fixed-point attributes
+    /// when affine (q, texel x and y, lights) and `P` when perspective (q,
+    /// lights): the first `P − 1` light factors of each vertex.
+    fn draw<const A: usize, const P: usize, K>(&self, t: &mut Target<'_>, kind: K)
+    where
+        AffineSpan<'a, K>: FixedShader<A>,
+        PerspectiveSpan<'a, K>: MixedShader<P, 3>,
+    {
+        let light = |k: usize| &self.lights[k][..P - 1];
+        if self.affine {
+            let attr = std::array::from_fn(|k| {
+                let mut a = [0.0; A];
+                a[..3].copy_from_slice(&[self.q[k], self.texel[k][0], self.texel[k][1]]);
+                a[3..].copy_from_slice(light(k));
+                a
+            });
+            raster::triangle_fixed(t, self.p, attr, &AffineSpan(self.level, kind));
+        } else {
+            let attr = std::array::from_fn(|k| {
+                let mut a = [0.0; P];
+                a[0] = self.q[k];
+                a[1..].copy_from_slice(light(k));
+                a
+            });
+            // Texel positions over w, and 1/w: linear in screen space.
+            let (tx, w) = (self.texel, self.w);
+            let persp = [0, 1, 2].map(|k| [tx[k][0] * w[k], tx[k][1] * w[k], w[k]]);
+            let span = PerspectiveSpan(self.level, kind);
+            raster::triangle_mixed(t, self.p, attr, persp, &span);
+        }
+    }
 }
 
 #[cfg(test)]
