@@ -132,8 +132,10 @@ fn footprint2(p: [[f32; 2]; 3], texel: [Vec2; 3], area2: f32) -> f32 {
     ddx.length_squared().max(ddy.length_squared())
 }
 
-/// Largest affine texture error accepted, texels: a triangle is drawn with
-/// screen-linear texture coordinates when that error provably stays below it.
+/// An upper bound, in texels, on how far screen-linear texture coordinates
+/// stray from perspective-correct ones anywhere in a triangle with these
+/// vertex texel positions and 1/w values (`w`, all positive). A triangle
+/// whose bound is within [`LINEAR_TEXEL_ERROR`] is drawn affine.
 ///
 /// At screen barycentrics μ, the perspective-correct texel coordinate is
 /// Σμᵢwᵢaᵢ / W (wᵢ = 1/w of vertex i, W = Σμᵢwᵢ) and the affine one Σμᵢaᵢ;
@@ -142,13 +144,7 @@ fn footprint2(p: [[f32; 2]; 3], texel: [Vec2; 3], area2: f32) -> f32 {
 /// (range of a)(range of w)/4 / min w (a covariance is at most the product
 /// of the half-ranges), and at most max over edges |Δa||Δw| / 3 / min w
 /// (Σ_{i<j} μᵢμⱼ ≤ ⅓); the second is tighter when a and w change along
-/// different edges.
-const AFFINE_TEXEL_ERROR: f32 = LINEAR_TEXEL_ERROR;
-
-/// An upper bound, in texels, on how far screen-linear texture coordinates
-/// stray from perspective-correct ones anywhere in a triangle with these
-/// vertex texel positions and 1/w values (`w`, all positive): the smaller of
-/// the two bounds of [`AFFINE_TEXEL_ERROR`].
+/// different edges. This is the smaller of the two.
 fn affine_error_bound(texel: [[f32; 2]; 3], w: [f32; 3]) -> f32 {
     let w_lo = w[0].min(w[1]).min(w[2]);
     let w_hi = w[0].max(w[1]).max(w[2]);
@@ -198,7 +194,7 @@ pub(super) fn textured(
         let texel = uv.map(|t| [t.x * tw + 0.5, (1.0 - t.y) * th + 0.5]);
         let w = vs.map(|v| v.w_inv);
         let lights = vs.map(|v| d.light(v));
-        let affine = affine_error_bound(texel, w) <= AFFINE_TEXEL_ERROR;
+        let affine = affine_error_bound(texel, w) <= LINEAR_TEXEL_ERROR;
         let tri = TexturedTriangle {
             p,
             level,

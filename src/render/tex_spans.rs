@@ -249,7 +249,8 @@ fn piece_steps(n: usize, k0: usize) -> usize {
 /// linear in screen space. At the fraction μ of the way from one end to the
 /// other, it differs from the straight line between the ends by
 /// μ(1 − μ)·Δa·ΔW / W(μ) (Δ: end minus start), which is at most
-/// |Δa|·|ΔW| / (4·min W). Non-finite or non-positive W answers no.
+/// |Δa|·|ΔW| / (4·min W). Non-finite or negative W answers no (clipping
+/// keeps W above 0).
 #[inline(always)]
 fn one_piece_suffices(
     start: (i32, i32),
