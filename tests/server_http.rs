@@ -20,6 +20,14 @@ fn is_problem(headers: &str, body: &[u8], status: u16) {
     assert!(v["detail"].as_str().is_some_and(|d| !d.is_empty()), "{v}");
 }
 
+/// GETs `path` and asserts a 400 problem+json answer; its body.
+async fn bad_request(addr: std::net::SocketAddr, path: &str) -> Vec<u8> {
+    let (status, headers, body) = http(addr, "GET", path, "", b"").await;
+    assert_eq!(status, 400, "{path}");
+    is_problem(&headers, &body, 400);
+    body
+}
+
 fn multipart(fields: &[(&str, &[u8])]) -> (String, Vec<u8>) {
     let boundary = "mimic-test-boundary-7f3a";
     let mut body = Vec::new();
@@ -237,16 +245,7 @@ async fn models_round_trip_and_survive_a_restart() {
     assert!(headers.contains("image/jpeg"), "{headers}");
     let decoded = image::load_from_memory(&img).unwrap();
     assert_eq!((decoded.width(), decoded.height()), (96, 64));
-    let (status, headers, body) = http(
-        server.addr,
-        "GET",
-        &format!("/v1/models/{id}/render?width=99999"),
-        "",
-        b"",
-    )
-    .await;
-    assert_eq!(status, 400);
-    is_problem(&headers, &body, 400);
+    bad_request(server.addr, &format!("/v1/models/{id}/render?width=99999")).await;
     // Unlit textured frames are brighter than lit ones (no shading on top of
     // the model's colour), and an unknown lighting is refused.
     let mut means = Vec::new();
@@ -268,26 +267,17 @@ async fn models_round_trip_and_survive_a_restart() {
         means.push(centre);
     }
     assert!(means[1] > means[0], "unlit is brighter: {means:?}");
-    let (status, headers, body) = http(
+    let body = bad_request(
         server.addr,
-        "GET",
         &format!("/v1/models/{id}/render?lighting=disco"),
-        "",
-        b"",
     )
     .await;
-    assert_eq!(status, 400);
-    is_problem(&headers, &body, 400);
     assert!(String::from_utf8_lossy(&body).contains("unlit"));
-    let (status, _, body) = http(
+    let body = bad_request(
         server.addr,
-        "GET",
         &format!("/v1/models/{id}/render?expression=nope"),
-        "",
-        b"",
     )
     .await;
-    assert_eq!(status, 400);
     // The error names the expressions the model does have.
     let detail = String::from_utf8_lossy(&body);
     assert!(
