@@ -76,8 +76,30 @@ pub fn encode_with_corrections(
     opts: &EncodeOptions,
     corrections: &Corrections,
 ) -> Result<Encoding, EncodeError> {
-    let f = analyse(front, View::Front, opts)?;
-    let p = analyse(profile, View::Profile, opts)?;
+    let front = intake::decode_oriented(front, View::Front, opts.max_pixels)?;
+    let profile = intake::decode_oriented(profile, View::Profile, opts.max_pixels)?;
+    encode_photos(&front, &profile, opts, corrections)
+}
+
+/// Encodes an already decoded pair (full resolution, EXIF orientation
+/// applied, as [`intake::decode_oriented`] gives them): the entry point of
+/// the build pipeline, which decodes each photo once.
+pub fn encode_photos(
+    front: &image::RgbImage,
+    profile: &image::RgbImage,
+    opts: &EncodeOptions,
+    corrections: &Corrections,
+) -> Result<Encoding, EncodeError> {
+    let f = analyse_work(
+        intake::from_rgb8(front, opts.working_size),
+        View::Front,
+        opts,
+    )?;
+    let p = analyse_work(
+        intake::from_rgb8(profile, opts.working_size),
+        View::Profile,
+        opts,
+    )?;
     finish_with_outline(
         f.points,
         p.points,
@@ -152,6 +174,9 @@ pub fn finish_with_outline(
         fdp,
         fapu,
         params,
+        method: super::EncodeMethod::Thesis,
+        checks: Default::default(),
+        profile_mirrored: false,
     })
 }
 

@@ -70,6 +70,19 @@ pub fn decode(
     max_pixels: u64,
     working_size: u32,
 ) -> Result<WorkImage, EncodeError> {
+    let rgb8 = decode_oriented(bytes, view, max_pixels)?;
+    Ok(from_rgb8(&rgb8, working_size))
+}
+
+/// Decodes `bytes` (JPEG, PNG or WebP) at full resolution with the EXIF
+/// orientation applied: the pixel frame every point of the encoder refers
+/// to. Refuses anything over `max_pixels` before decoding, and images with a
+/// side under [`MIN_SIDE`].
+pub fn decode_oriented(
+    bytes: &[u8],
+    view: View,
+    max_pixels: u64,
+) -> Result<image::RgbImage, EncodeError> {
     let reader = ImageReader::new(Cursor::new(bytes))
         .with_guessed_format()
         .map_err(|_| EncodeError::NotAnImage { view })?;
@@ -91,7 +104,9 @@ pub fn decode(
     let mut img = image::DynamicImage::from_decoder(decoder).map_err(|e| classify(e, view))?;
     img.apply_orientation(orientation);
     let rgb8 = img.into_rgb8();
-    Ok(from_rgb8(&rgb8, working_size))
+    let (w, h) = rgb8.dimensions();
+    check_size(view, w, h, max_pixels)?;
+    Ok(rgb8)
 }
 
 /// Refuses images over `max_pixels` or with a side under [`MIN_SIDE`].

@@ -35,9 +35,12 @@ pub mod snake;
 pub mod types;
 
 pub use intake::View;
-pub use types::{Alignment, EncodeError, EncodeOptions, Encoding, ViewPoints};
+pub use types::{
+    Alignment, EncodeError, EncodeMethod, EncodeOptions, Encoding, Plausibility, Refusal,
+    ViewCheck, ViewPoints, PLAUSIBLE,
+};
 
-pub use correct::encode_with_corrections;
+pub use correct::{encode_photos, encode_with_corrections};
 
 use mimic_proto::FeatureId;
 use std::collections::BTreeMap;

@@ -22,6 +22,35 @@ pub struct EncodeOptions {
     pub working_size: u32,
     /// Refinement by snakes and the eye template (off = thesis baseline only).
     pub refine: bool,
+    /// How the points are found: the learned landmark model (default) or the
+    /// thesis' image analysis alone.
+    pub method: EncodeMethod,
+    /// Refuse results whose plausibility is below the thresholds (on by default;
+    /// off only for measuring what the encoder would have returned).
+    pub refuse_implausible: bool,
+}
+
+/// The point-finding method of the encoder.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum EncodeMethod {
+    /// A learned face-landmark model (MediaPipe Face Mesh, run in-process)
+    /// finds the face and its points; hairline, head top and ears come from
+    /// image analysis seeded by it.
+    #[default]
+    Learned,
+    /// The thesis' image analysis alone (§4.3): masks, projections, snakes
+    /// and the eye template. Kept for comparison and as a fallback.
+    Thesis,
+}
+
+impl std::fmt::Display for EncodeMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            EncodeMethod::Learned => "learned",
+            EncodeMethod::Thesis => "thesis",
+        })
+    }
 }
 
 impl Default for EncodeOptions {
@@ -30,6 +59,8 @@ impl Default for EncodeOptions {
             max_pixels: 40_000_000,
             working_size: 700,
             refine: true,
+            method: EncodeMethod::Learned,
+            refuse_implausible: true,
         }
     }
 }
@@ -61,12 +92,86 @@ pub enum EncodeError {
     },
     #[error("{view} photo: no head found ({reason})")]
     NoFace { view: View, reason: String },
+    /// The photos decode, but what they show cannot make a face model (no
+    /// face, two faces, a frontal photo given as the profile, two people…).
+    /// The server answers 422 with this text.
+    #[error("{0}")]
+    Refused(Refusal),
     #[error("correction for {view} point {id}: {reason}")]
     BadCorrection {
         view: View,
         id: FeatureId,
         reason: String,
     },
+}
+
+/// Why a photo pair was refused: each variant's text says what is wrong in
+/// words a user can act on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, thiserror::Error)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Refusal {
+    #[error("no face found in the {view} photo")]
+    NoFace { view: View },
+    #[error("{count} faces in the {view} photo: each photo must show one person")]
+    SeveralFaces { view: View, count: usize },
+    #[error("the face in the {view} photo is too small ({pixels:.0} px between the eyes' outer corners; at least {min:.0} px are needed)")]
+    FaceTooSmall { view: View, pixels: f32, min: f32 },
+    #[error(
+        "the profile photo is a frontal view: give a photo of the head turned 90° to the side"
+    )]
+    ProfileIsFrontal,
+    #[error("the frontal photo is a profile view: give a photo looking into the camera")]
+    FrontalIsProfile,
+    #[error("the {view} photo is upside down or lying on its side: turn it upright")]
+    NotUpright { view: View },
+    #[error("the points found in the {view} photo do not form a plausible face ({detail}); a sharper, well-lit photo may help")]
+    Implausible { view: View, detail: String },
+    #[error("the two photos do not look like one person ({detail})")]
+    NotOnePerson { detail: String },
+}
+
+impl Refusal {
+    /// The photo the refusal is about, if it is about one.
+    pub fn view(&self) -> Option<View> {
+        match self {
+            Refusal::NoFace { view }
+            | Refusal::SeveralFaces { view, .. }
+            | Refusal::FaceTooSmall { view, .. }
+            | Refusal::NotUpright { view }
+            | Refusal::Implausible { view, .. } => Some(*view),
+            Refusal::ProfileIsFrontal => Some(View::Profile),
+            Refusal::FrontalIsProfile => Some(View::Front),
+            Refusal::NotOnePerson { .. } => None,
+        }
+    }
+}
+
+/// How plausible one view's result is. `score` is in [0, 1]; below
+/// [`PLAUSIBLE`] the encoder refuses.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ViewCheck {
+    /// The combined plausibility in [0, 1].
+    pub score: f32,
+    /// The landmark model's face-presence score in [0, 1] (1 for the thesis
+    /// method, which has none).
+    pub face_score: f32,
+    /// RMS residual of the points after a fit to the statistical shape
+    /// model, as a fraction of the view's normaliser (pupil distance
+    /// frontally, nasion–chin in profile).
+    pub shape_residual: f32,
+}
+
+/// The plausibility score under which a view is refused.
+pub const PLAUSIBLE: f32 = 0.5;
+
+/// The checks of both views and of the pair.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Plausibility {
+    pub front: ViewCheck,
+    pub profile: ViewCheck,
+    /// RMS disagreement of the feature heights shared by both views after
+    /// alignment, as a fraction of the frontal eye–chin height.
+    pub height_disagreement: f32,
 }
 
 /// The points found in one photo.
@@ -106,6 +211,16 @@ impl ViewPoints {
         self.points.get(&id).copied()
     }
 
+    /// The same points in the horizontally mirrored photo (x' = width − x).
+    pub fn mirrored(&self) -> ViewPoints {
+        let mut out = self.clone();
+        let w = self.width as f32;
+        for p in out.points.values_mut() {
+            p[0] = w - p[0];
+        }
+        out
+    }
+
     /// Mean confidence over all points (0 when empty).
     pub fn mean_confidence(&self) -> f32 {
         if self.confidence.is_empty() {
@@ -140,4 +255,32 @@ pub struct Encoding {
     pub fdp: BTreeMap<FeatureId, Vec3>,
     pub fapu: Fapu,
     pub params: FaceParams,
+    /// The method that found the points.
+    #[serde(default = "thesis_method")]
+    pub method: EncodeMethod,
+    /// Plausibility of each view and of the pair.
+    #[serde(default)]
+    pub checks: Plausibility,
+    /// True when the profile photo faced image-left and was mirrored so the
+    /// face points right. `profile` points are then in the *mirrored* photo's
+    /// pixels (x' = width − x); [`Encoding::profile_in_photo`] gives them in
+    /// the photo as given.
+    #[serde(default)]
+    pub profile_mirrored: bool,
+}
+
+fn thesis_method() -> EncodeMethod {
+    EncodeMethod::Thesis
+}
+
+impl Encoding {
+    /// The profile points in the pixels of the profile photo as it was given
+    /// (un-mirrored when [`Encoding::profile_mirrored`]).
+    pub fn profile_in_photo(&self) -> ViewPoints {
+        if self.profile_mirrored {
+            self.profile.mirrored()
+        } else {
+            self.profile.clone()
+        }
+    }
 }
