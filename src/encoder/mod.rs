@@ -9,8 +9,9 @@
 //! ([`eye_template`], §4.2.2); [`align`] solves the scale/offset between the views
 //! and repairs points that disagree; [`fdp`] builds the 3D points and FAPUs and
 //! [`params`] the §5.2 parameters; [`correct`] re-estimates around user-fixed
-//! points. [`debug`] draws the intermediate images. This module only holds the
-//! public types and entry points.
+//! points. [`debug`] draws the intermediate images. [`learned`] runs the learned
+//! face detector and 468-point face mesh (MediaPipe models, in-process). This
+//! module only holds the public types and entry points.
 
 pub mod align;
 pub mod correct;
@@ -24,6 +25,7 @@ mod frontal_eyes;
 mod frontal_lower;
 mod frontal_mouth;
 pub mod intake;
+pub mod learned;
 pub mod params;
 pub mod profile;
 mod profile_ear;
