@@ -20,13 +20,21 @@ pub(super) struct Roi {
 impl Roi {
     /// Crop coordinates of an `n`-pixel crop → photo pixels.
     pub fn to_photo(&self, p: [f64; 2], n: usize) -> [f64; 2] {
+        self.mapping(n)(p)
+    }
+
+    /// [`Roi::to_photo`] for many points (the rotation computed once).
+    pub fn mapping(&self, n: usize) -> impl Fn([f64; 2]) -> [f64; 2] + '_ {
         let (s, c) = self.angle.sin_cos();
-        let u = p[0] / n as f64 - 0.5;
-        let v = p[1] / n as f64 - 0.5;
-        [
-            self.center[0] + self.size * (u * c - v * s),
-            self.center[1] + self.size * (u * s + v * c),
-        ]
+        let n = n as f64;
+        move |p| {
+            let u = p[0] / n - 0.5;
+            let v = p[1] / n - 0.5;
+            [
+                self.center[0] + self.size * (u * c - v * s),
+                self.center[1] + self.size * (u * s + v * c),
+            ]
+        }
     }
 
     /// Photo pixels → crop coordinates of an `n`-pixel crop (inverse of
@@ -51,6 +59,17 @@ impl Roi {
     }
 }
 
+/// ⌊v⌋ for the finite values of crop coordinates (the baseline x86-64 target
+/// has no rounding instruction, so `f64::floor` is a library call).
+fn floor(v: f64) -> i64 {
+    let t = v as i64;
+    if (t as f64) > v {
+        t - 1
+    } else {
+        t
+    }
+}
+
 /// The `n`×`n` crop of `photo` under `roi`, bilinear, RGB interleaved row by
 /// row, each channel divided by 255 (so 0..1); outside the photo is black.
 pub(super) fn crop(photo: &RgbImage, roi: &Roi, n: usize) -> Vec<f32> {
@@ -63,13 +82,13 @@ pub(super) fn crop(photo: &RgbImage, roi: &Roi, n: usize) -> Vec<f32> {
         let i = ((y * w + x) * 3) as usize;
         [raw[i] as f64, raw[i + 1] as f64, raw[i + 2] as f64]
     };
+    let to_photo = roi.mapping(n);
     let mut out = Vec::with_capacity(n * n * 3);
     for j in 0..n {
         for i in 0..n {
-            let [x, y] = roi.to_photo([i as f64 + 0.5, j as f64 + 0.5], n);
-            let (x0, y0) = ((x - 0.5).floor(), (y - 0.5).floor());
-            let (fx, fy) = (x - 0.5 - x0, y - 0.5 - y0);
-            let (x0, y0) = (x0 as i64, y0 as i64);
+            let [x, y] = to_photo([i as f64 + 0.5, j as f64 + 0.5]);
+            let (x0, y0) = (floor(x - 0.5), floor(y - 0.5));
+            let (fx, fy) = (x - 0.5 - x0 as f64, y - 0.5 - y0 as f64);
             let (p00, p01) = (pixel(x0, y0), pixel(x0 + 1, y0));
             let (p10, p11) = (pixel(x0, y0 + 1), pixel(x0 + 1, y0 + 1));
             for c in 0..3 {

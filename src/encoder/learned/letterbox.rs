@@ -75,8 +75,29 @@ fn coefficients(in_size: usize, out_size: usize) -> Vec<Taps> {
 }
 
 /// Fixed-point accumulator → byte (Pillow's `clip8`).
-fn clip8(acc: i64) -> u8 {
+fn clip8(acc: i32) -> u8 {
     (acc >> PRECISION_BITS).clamp(0, 255) as u8
+}
+
+/// `taps` (over the square) restricted to the photo's `len` pixels at `offset`
+/// in it: taps on the black border add nothing.
+fn clipped(taps: &[Taps], offset: usize, len: usize) -> Vec<Taps> {
+    taps.iter()
+        .map(|t| {
+            let lo = t.start.max(offset);
+            let hi = (t.start + t.weights.len()).min(offset + len);
+            if hi <= lo {
+                return Taps {
+                    start: 0,
+                    weights: Vec::new(),
+                };
+            }
+            Taps {
+                start: lo - offset,
+                weights: t.weights[lo - t.start..hi - t.start].to_vec(),
+            }
+        })
+        .collect()
 }
 
 /// The photo letterboxed into an `n`×`n` RGB square (row-major, 3 bytes a
@@ -86,29 +107,26 @@ pub(super) fn letterbox(photo: &RgbImage, n: usize) -> (Vec<u8>, Placement) {
     let side = w.max(h);
     let (ox, oy) = ((side - w) / 2, (side - h) / 2);
     let taps = coefficients(side, n);
+    let across = clipped(&taps, ox, w);
     let raw = photo.as_raw();
-    let half = 1i64 << (PRECISION_BITS - 1);
+    // Sums fit in i32: the weights add up to 2^22 and pixels are < 2^8.
+    let half = 1i32 << (PRECISION_BITS - 1);
 
-    // Horizontal pass over the square's rows that the vertical pass reads.
+    // Horizontal pass over the square's rows that the vertical pass reads;
+    // border rows stay 0.
     let first = taps[0].start;
     let last = taps[n - 1].start + taps[n - 1].weights.len();
     let mut rows = vec![0u8; (last - first) * n * 3];
-    for r in first..last {
-        let Some(y) = r.checked_sub(oy).filter(|&y| y < h) else {
-            continue; // black border row: every sum is 0
-        };
-        let src = &raw[y * w * 3..(y + 1) * w * 3];
+    for r in first.max(oy)..last.min(oy + h) {
+        let src = &raw[(r - oy) * w * 3..(r - oy + 1) * w * 3];
         let dst = &mut rows[(r - first) * n * 3..(r - first + 1) * n * 3];
-        for (out, t) in dst.chunks_exact_mut(3).zip(&taps) {
+        for (out, t) in dst.chunks_exact_mut(3).zip(&across) {
+            let px = &src[t.start * 3..(t.start + t.weights.len()) * 3];
             let mut acc = [half; 3];
-            for (i, &k) in t.weights.iter().enumerate() {
-                let Some(x) = (t.start + i).checked_sub(ox).filter(|&x| x < w) else {
-                    continue;
-                };
-                let px = &src[x * 3..x * 3 + 3];
-                for c in 0..3 {
-                    acc[c] += i64::from(px[c]) * i64::from(k);
-                }
+            for (p, &k) in px.chunks_exact(3).zip(&t.weights) {
+                acc[0] += i32::from(p[0]) * k;
+                acc[1] += i32::from(p[1]) * k;
+                acc[2] += i32::from(p[2]) * k;
             }
             for c in 0..3 {
                 out[c] = clip8(acc[c]);
@@ -118,12 +136,13 @@ pub(super) fn letterbox(photo: &RgbImage, n: usize) -> (Vec<u8>, Placement) {
 
     // Vertical pass.
     let mut out = vec![0u8; n * n * 3];
+    let mut acc = vec![0i32; n * 3];
     for (yy, t) in taps.iter().enumerate() {
-        let mut acc = vec![half; n * 3];
+        acc.fill(half);
         for (i, &k) in t.weights.iter().enumerate() {
-            let row = &rows[(t.start + i - first) * n * 3..(t.start + i - first + 1) * n * 3];
-            for (a, &v) in acc.iter_mut().zip(row) {
-                *a += i64::from(v) * i64::from(k);
+            let r = t.start + i - first;
+            for (a, &v) in acc.iter_mut().zip(&rows[r * n * 3..(r + 1) * n * 3]) {
+                *a += i32::from(v) * k;
             }
         }
         for (o, &a) in out[yy * n * 3..(yy + 1) * n * 3].iter_mut().zip(&acc) {
@@ -186,6 +205,25 @@ mod tests {
             for &v in &sq[(y * 128 + 1) * 3..(y * 128 + 127) * 3] {
                 assert!((127..=128).contains(&v), "{v} in row {y}");
             }
+        }
+    }
+
+    #[test]
+    fn letterbox_equals_resizing_the_padded_square() {
+        // A wide and a tall photo with texture, against the same photo padded
+        // by hand (where nothing is clipped).
+        for (w, h) in [(301u32, 170u32), (150, 333)] {
+            let photo = RgbImage::from_fn(w, h, |x, y| {
+                Rgb([(x * 7 + y * 3) as u8, (x * y) as u8, (x ^ y) as u8])
+            });
+            let side = w.max(h);
+            let (ox, oy) = ((side - w) / 2, (side - h) / 2);
+            let mut padded = RgbImage::new(side, side);
+            image::imageops::overlay(&mut padded, &photo, ox.into(), oy.into());
+            let (a, place) = letterbox(&photo, 128);
+            let (b, _) = letterbox(&padded, 128);
+            assert_eq!(place.offset, [ox, oy]);
+            assert!(a == b, "{w}×{h}");
         }
     }
 

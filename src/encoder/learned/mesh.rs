@@ -87,9 +87,10 @@ pub(super) fn roi_from_points(points: &[[f32; 3]]) -> Result<Roi, LearnedError> 
 /// Crop-pixel landmarks (x, y, z) → photo pixels; z is scaled like x and y.
 pub(super) fn back_project(raw: &[f32], roi: &Roi) -> Vec<[f32; 3]> {
     let n = INPUT as f64;
+    let to_photo = roi.mapping(INPUT);
     raw.chunks_exact(3)
         .map(|p| {
-            let q = roi.to_photo([f64::from(p[0]), f64::from(p[1])], INPUT);
+            let q = to_photo([f64::from(p[0]), f64::from(p[1])]);
             let z = f64::from(p[2]) / n * roi.size;
             [q[0] as f32, q[1] as f32, z as f32]
         })

@@ -118,7 +118,7 @@ fn check_photo(photo: &RgbImage) -> Result<(), LearnedError> {
     Ok(())
 }
 
-/// Loads both models now (otherwise they load on first use, some 100 ms).
+/// Loads both models now (otherwise they load on first use, some 50 ms).
 pub fn prepare() -> Result<(), LearnedError> {
     runtime::prepare(&runtime::DETECTOR)?;
     runtime::prepare(&runtime::MESH)
