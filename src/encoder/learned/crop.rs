@@ -18,13 +18,16 @@ pub(super) struct Roi {
 }
 
 impl Roi {
-    /// Crop coordinates of an `n`-pixel crop → photo pixels.
-    pub fn to_photo(&self, p: [f64; 2], n: usize) -> [f64; 2] {
+    /// Crop coordinates of an `n`-pixel crop → photo pixels (one point; the
+    /// code maps many with [`Roi::mapping`]).
+    #[cfg(test)]
+    pub fn to_photo(self, p: [f64; 2], n: usize) -> [f64; 2] {
         self.mapping(n)(p)
     }
 
-    /// [`Roi::to_photo`] for many points (the rotation computed once).
-    pub fn mapping(&self, n: usize) -> impl Fn([f64; 2]) -> [f64; 2] + '_ {
+    /// Crop coordinates of an `n`-pixel crop → photo pixels, the rotation
+    /// computed once.
+    pub fn mapping(self, n: usize) -> impl Fn([f64; 2]) -> [f64; 2] {
         let (s, c) = self.angle.sin_cos();
         let n = n as f64;
         move |p| {
@@ -40,7 +43,7 @@ impl Roi {
     /// Photo pixels → crop coordinates of an `n`-pixel crop (inverse of
     /// [`Roi::to_photo`]; the tests' check of the mapping).
     #[cfg(test)]
-    pub fn to_crop(&self, q: [f64; 2], n: usize) -> [f64; 2] {
+    pub fn to_crop(self, q: [f64; 2], n: usize) -> [f64; 2] {
         let (s, c) = self.angle.sin_cos();
         let dx = (q[0] - self.center[0]) / self.size;
         let dy = (q[1] - self.center[1]) / self.size;
@@ -51,7 +54,7 @@ impl Roi {
     }
 
     /// Whether the ROI can be sampled (finite, positive size).
-    pub fn is_valid(&self) -> bool {
+    pub fn is_valid(self) -> bool {
         self.center.iter().all(|v| v.is_finite())
             && self.angle.is_finite()
             && self.size.is_finite()

@@ -22,7 +22,7 @@ pub(super) struct Placement {
 
 impl Placement {
     /// Square coordinates normalised to 0..1 → photo pixels.
-    pub fn to_photo(&self, p: [f32; 2]) -> [f32; 2] {
+    pub fn to_photo(self, p: [f32; 2]) -> [f32; 2] {
         let s = self.side as f32;
         [
             p[0] * s - self.offset[0] as f32,
