@@ -73,23 +73,31 @@ pub fn align(
         (hi - lo).max(1.0)
     };
     let cap = 0.04 * span;
+    // The photos may differ in size: the scale's expected value is the ratio
+    // of the shared points' height spans in the two views.
+    let span_profile = {
+        let lo = pairs.iter().map(|p| p.2).fold(f32::MAX, f32::min);
+        let hi = pairs.iter().map(|p| p.2).fold(f32::MIN, f32::max);
+        (hi - lo).max(1.0)
+    };
+    let s0 = span / span_profile;
     // MSAC over all point pairs: confidence-weighted squared residuals
     // truncated at `cap`, so a few wrong points cannot pull the fit.
     let mut best = (f32::MAX, 1.0f32, 0.0f32);
     for i in 0..pairs.len() {
         for j in i + 1..pairs.len() {
             let dyp = pairs[j].2 - pairs[i].2;
-            if dyp.abs() < 0.1 * span {
+            if dyp.abs() < 0.1 * span_profile {
                 continue;
             }
             let s = (pairs[j].1 - pairs[i].1) / dyp;
-            if !(0.5..=2.0).contains(&s) {
+            if !(0.5 * s0..=2.0 * s0).contains(&s) {
                 continue;
             }
             let t = pairs[i].1 - s * pairs[i].2;
-            // Both photos of a pair usually come from one camera set-up: a mild
-            // prior keeps the scale near 1 unless the points clearly say otherwise.
-            let prior = (s.ln() / 0.15).powi(2) * cap * cap;
+            // A mild prior keeps the scale near the span ratio unless the
+            // points clearly say otherwise.
+            let prior = ((s / s0).ln() / 0.15).powi(2) * cap * cap;
             let cost: f32 = pairs
                 .iter()
                 .map(|p| p.3 * (p.1 - (s * p.2 + t)).powi(2).min(cap * cap))
@@ -101,10 +109,10 @@ pub fn align(
         }
     }
     if best.0 == f32::MAX {
-        // Degenerate: fall back to matching the mean heights at scale 1.
+        // Degenerate: fall back to matching the mean heights at the span ratio.
         let n = pairs.len() as f32;
-        let t = pairs.iter().map(|p| p.1 - p.2).sum::<f32>() / n;
-        best = (0.0, 1.0, t);
+        let t = pairs.iter().map(|p| p.1 - s0 * p.2).sum::<f32>() / n;
+        best = (0.0, s0, t);
     }
     let (mut s, mut t) = (best.1, best.2);
     let tol = cap;

@@ -8,7 +8,11 @@ use mimic_proto::FeatureId;
 use super::intake::{self, View, WorkImage};
 use super::segment::{self, Mask};
 use super::types::{EncodeError, EncodeOptions, Encoding, ViewPoints};
-use super::{align, fdp, frontal, params, profile, Corrections};
+use super::window::WorkMap;
+use super::{
+    align, checks, fdp, frontal, learned_front, learned_profile, params, profile, Corrections,
+    EncodeMethod,
+};
 
 /// Intermediate per-view state (also used by `--debug`).
 pub struct Analysed {
@@ -90,6 +94,24 @@ pub fn encode_photos(
     opts: &EncodeOptions,
     corrections: &Corrections,
 ) -> Result<Encoding, EncodeError> {
+    let enc = match opts.method {
+        EncodeMethod::Thesis => encode_thesis(front, profile, opts, corrections)?,
+        EncodeMethod::Learned => encode_learned(front, profile, opts, corrections)?,
+    };
+    if opts.refuse_implausible {
+        if let Some(r) = checks::refusal(&enc.checks) {
+            return Err(EncodeError::Refused(r));
+        }
+    }
+    Ok(enc)
+}
+
+fn encode_thesis(
+    front: &image::RgbImage,
+    profile: &image::RgbImage,
+    opts: &EncodeOptions,
+    corrections: &Corrections,
+) -> Result<Encoding, EncodeError> {
     let f = analyse_work(
         intake::from_rgb8(front, opts.working_size),
         View::Front,
@@ -100,12 +122,41 @@ pub fn encode_photos(
         View::Profile,
         opts,
     )?;
-    finish_with_outline(
-        f.points,
-        p.points,
-        corrections,
-        Some((&p.fg, p.work.factor)),
-    )
+    let map = WorkMap::Reduced {
+        factor: p.work.factor,
+    };
+    let mut enc = finish_with_outline(f.points, p.points, corrections, Some((&p.fg, &map)))?;
+    enc.checks = checks::evaluate(&enc, (1.0, 0.0), (1.0, 0.0));
+    Ok(enc)
+}
+
+fn encode_learned(
+    front: &image::RgbImage,
+    profile: &image::RgbImage,
+    opts: &EncodeOptions,
+    corrections: &Corrections,
+) -> Result<Encoding, EncodeError> {
+    let f = learned_front::analyse(front, opts)?;
+    let p = learned_profile::analyse(profile, opts)?;
+    // The user corrects points on the photo as given; the profile's points
+    // are in the right-facing (mirrored) photo.
+    let mut fixes = corrections.clone();
+    if p.mirrored {
+        let w = profile.width() as f32;
+        for q in fixes.profile.values_mut() {
+            q[0] = w - q[0];
+        }
+    }
+    let mut enc = finish_with_outline(f.points, p.points, &fixes, Some((&p.fg, &p.map)))?;
+    enc.method = EncodeMethod::Learned;
+    enc.profile_mirrored = p.mirrored;
+    enc.checks = checks::evaluate(
+        &enc,
+        (f.face_score, f.sharpness),
+        (p.detection.score, p.sharpness),
+    );
+    enc.checks.skin_tone_difference = (f.skin[0] - p.skin[0]).hypot(f.skin[1] - p.skin[1]);
+    Ok(enc)
 }
 
 /// Applies corrections, aligns and derives FDP, FAPU and parameters.
@@ -124,7 +175,7 @@ pub fn finish_with_outline(
     mut front: ViewPoints,
     mut profile: ViewPoints,
     corrections: &Corrections,
-    profile_fg: Option<(&Mask, u32)>,
+    profile_fg: Option<(&Mask, &WorkMap)>,
 ) -> Result<Encoding, EncodeError> {
     let mut fixed = Vec::new();
     for (view, vp, fixes) in [
@@ -155,11 +206,11 @@ pub fn finish_with_outline(
             }
         }
     }
-    if let Some((fg, factor)) = profile_fg {
+    if let Some((fg, map)) = profile_fg {
         for (id, view) in &alignment.repaired {
             if *view == View::Profile && profile::ON_OUTLINE.contains(id) {
                 if let Some(p) = profile.points.get_mut(id) {
-                    profile::snap_to_outline(fg, factor, p);
+                    profile::snap_to_outline(fg, map, p);
                 }
             }
         }

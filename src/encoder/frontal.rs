@@ -315,6 +315,41 @@ pub fn locate(
     Ok((out, fr))
 }
 
+/// Hairline (11.1–11.3), skull top (11.4) and ears (10.1, 10.2, 10.5, 10.6)
+/// measured in the image around known pupils `pl` (the subject's right,
+/// image-left) and `pr` (working pixels): the learned method's seed for the
+/// points its landmark model does not give.
+pub fn head_outline(
+    gray: &Plane,
+    rgb: &Rgb,
+    fg: &Mask,
+    skin: &Mask,
+    pl: [f32; 2],
+    pr: [f32; 2],
+) -> Found {
+    let (dx, dy) = (pr[0] - pl[0], pr[1] - pl[1]);
+    let d = (dx * dx + dy * dy).sqrt().max(4.0);
+    let fr = Frame {
+        origin: [(pl[0] + pr[0]) / 2.0, (pl[1] + pr[1]) / 2.0],
+        e1: [dx / d, dy / d],
+        e2: [-dy / d, dx / d],
+        d,
+    };
+    let (gx, _, mag) = sobel(gray);
+    let ctx = Ctx {
+        gray,
+        blur: gray.box_blur((0.01 * d).max(1.0) as usize),
+        lip_chroma: frontal_mouth::lip_chroma(rgb).box_blur((0.01 * d).max(1.0) as usize),
+        gx,
+        mag,
+        fg,
+        skin,
+    };
+    let mut out = Found::new();
+    frontal_lower::upper_head(&ctx, &fr, &mut out);
+    out
+}
+
 /// Returns the frame v of the nose base (9.15).
 fn nose(c: &Ctx, fr: &Frame, out: &mut Found) -> f32 {
     let px = fr.px();

@@ -9,16 +9,27 @@
 //! ([`eye_template`], §4.2.2); [`align`] solves the scale/offset between the views
 //! and repairs points that disagree; [`fdp`] builds the 3D points and FAPUs and
 //! [`params`] the §5.2 parameters; [`correct`] re-estimates around user-fixed
-//! points. [`debug`] draws the intermediate images. [`learned`] runs the learned
-//! face detector and 468-point face mesh (MediaPipe models, in-process). This
-//! module only holds the public types and entry points.
+//! points. [`debug`] draws the intermediate images.
+//!
+//! The default method ([`EncodeMethod::Learned`]) finds the face and its
+//! points with a learned model instead: [`learned`] runs MediaPipe's face
+//! detector and Face Mesh in-process (tract, pure Rust), [`find_face`] finds
+//! the one face and refuses what is not a usable photo, [`mesh_fdp`] maps the
+//! 468 landmarks to FDP points, [`learned_front`] adds the hairline and ears by
+//! the image analysis above seeded with the mesh, and [`learned_profile`] runs
+//! the silhouette analysis in an upright, right-facing [`window`] around the
+//! detected profile. [`shape_check`] and [`checks`] score how plausible each
+//! view and the pair are and refuse implausible results. This module only
+//! holds the public types and entry points.
 
 pub mod align;
+pub mod checks;
 pub mod correct;
 pub mod debug;
 pub mod eye_corners;
 pub mod eye_template;
 pub mod fdp;
+pub mod find_face;
 pub mod frontal;
 mod frontal_brows;
 mod frontal_eyes;
@@ -26,6 +37,10 @@ mod frontal_lower;
 mod frontal_mouth;
 pub mod intake;
 pub mod learned;
+pub mod learned_front;
+pub mod learned_profile;
+pub mod mesh_fdp;
+mod mesh_fdp_table;
 pub mod params;
 pub mod profile;
 mod profile_ear;
@@ -33,8 +48,11 @@ mod profile_interior;
 mod profile_outline;
 pub mod raster;
 pub mod segment;
+pub mod shape_check;
+pub mod sharpness;
 pub mod snake;
 pub mod types;
+pub mod window;
 
 pub use intake::View;
 pub use types::{

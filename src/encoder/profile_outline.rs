@@ -3,6 +3,7 @@
 //! smoothed; polylines along it; the point farthest from a chord; and the depth
 //! below the outline's convex hull. Knows nothing of which feature is where.
 
+use super::window::WorkMap;
 use mimic_proto::FeatureId;
 
 use super::segment::Mask;
@@ -76,13 +77,14 @@ pub const ON_OUTLINE: &[FeatureId] = &[
     f(11, 1),
 ];
 
-/// Moves an input-pixel point horizontally onto the front outline of the head
-/// mask (working resolution `factor`) at its height.
-pub fn snap_to_outline(fg: &Mask, factor: u32, p: &mut [f32; 2]) {
-    let f = factor.max(1) as f32;
-    let y = (((p[1] + 0.5) / f - 0.5).round().max(0.0) as usize).min(fg.h - 1);
+/// Moves a photo-pixel point horizontally (in the working image) onto the
+/// front outline of the head mask at its height; `map` takes photo pixels to
+/// the mask's working pixels and back.
+pub fn snap_to_outline(fg: &Mask, map: &WorkMap, p: &mut [f32; 2]) {
+    let q = map.to_work(*p);
+    let y = (q[1].round().max(0.0) as usize).min(fg.h - 1);
     if let Some(x) = (0..fg.w).rev().find(|&x| fg.get(x, y)) {
-        p[0] = (x as f32 + 0.5) * f - 0.5;
+        *p = map.to_photo([x as f32, q[1]]);
     }
 }
 

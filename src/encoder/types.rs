@@ -116,14 +116,18 @@ pub enum Refusal {
     SeveralFaces { view: View, count: usize },
     #[error("the face in the {view} photo is too small ({pixels:.0} px between the eyes' outer corners; at least {min:.0} px are needed)")]
     FaceTooSmall { view: View, pixels: f32, min: f32 },
-    #[error(
-        "the profile photo is a frontal view: give a photo of the head turned 90° to the side"
-    )]
-    ProfileIsFrontal,
-    #[error("the frontal photo is a profile view: give a photo looking into the camera")]
-    FrontalIsProfile,
+    #[error("the profile photo is not a side view (the head is turned about {degrees:.0}° from the camera; a profile is 90°)")]
+    ProfileIsFrontal { degrees: f32 },
+    #[error("the frontal photo shows the head turned about {degrees:.0}° to the side: give a photo looking into the camera")]
+    FrontalIsProfile { degrees: f32 },
     #[error("the {view} photo is upside down or lying on its side: turn it upright")]
     NotUpright { view: View },
+    #[error("the {view} photo is too blurred to measure (sharpness {sharpness:.2}; at least {min:.2} is needed): hold the camera still and focus on the face")]
+    Blurred {
+        view: View,
+        sharpness: f32,
+        min: f32,
+    },
     #[error("the points found in the {view} photo do not form a plausible face ({detail}); a sharper, well-lit photo may help")]
     Implausible { view: View, detail: String },
     #[error("the two photos do not look like one person ({detail})")]
@@ -138,9 +142,10 @@ impl Refusal {
             | Refusal::SeveralFaces { view, .. }
             | Refusal::FaceTooSmall { view, .. }
             | Refusal::NotUpright { view }
+            | Refusal::Blurred { view, .. }
             | Refusal::Implausible { view, .. } => Some(*view),
-            Refusal::ProfileIsFrontal => Some(View::Profile),
-            Refusal::FrontalIsProfile => Some(View::Front),
+            Refusal::ProfileIsFrontal { .. } => Some(View::Profile),
+            Refusal::FrontalIsProfile { .. } => Some(View::Front),
             Refusal::NotOnePerson { .. } => None,
         }
     }
@@ -159,6 +164,9 @@ pub struct ViewCheck {
     /// model, as a fraction of the view's normaliser (pupil distance
     /// frontally, nasion–chin in profile).
     pub shape_residual: f32,
+    /// Sharpness of the face ([`super::sharpness`]; 0 when not measured).
+    #[serde(default)]
+    pub sharpness: f32,
 }
 
 /// The plausibility score under which a view is refused.
@@ -172,6 +180,10 @@ pub struct Plausibility {
     /// RMS disagreement of the feature heights shared by both views after
     /// alignment, as a fraction of the frontal eye–chin height.
     pub height_disagreement: f32,
+    /// Distance between the two photos' cheek chromaticity (r and g of
+    /// r + g + b, per cent; 0 when not measured).
+    #[serde(default)]
+    pub skin_tone_difference: f32,
 }
 
 /// The points found in one photo.

@@ -4,6 +4,8 @@
 
 pub mod builtin;
 pub mod cli;
+pub mod faces;
+pub mod photos;
 
 use std::io::Write;
 use std::path::PathBuf;
