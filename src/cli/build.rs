@@ -1,10 +1,13 @@
 //! `mimic build --front F --profile P [--features corrected.json] [--model base]
-//! --out DIR/`: personalises the generic face from a photo pair and writes
-//! `model.json` (the personalised model and everything it was made from),
-//! `mesh.obj` + `mesh.mtl`, `texture.png`, `face.glb` and preview renders,
-//! printing one line per step. The work is in `personalize::build`.
+//! [--method learned|thesis] --out DIR/`: personalises the generic face from a
+//! photo pair and writes `model.json` (the personalised model and everything
+//! it was made from), `mesh.obj` + `mesh.mtl`, `texture.png`, `face.glb` and
+//! preview renders, printing one line per step. The work is in
+//! `personalize::build` (the same pipeline the server runs); a refused photo
+//! pair is an error whose text is the refusal's.
 
 use super::CliError;
+use crate::encoder::{EncodeMethod, EncodeOptions};
 use crate::face::source::load_model;
 use crate::face::FeatureId;
 use crate::personalize::build::{build, BuildOptions, TextureMethod, ViewFeatures};
@@ -39,6 +42,9 @@ pub struct BuildArgs {
     /// Output directory (created if missing).
     #[arg(long)]
     pub out: PathBuf,
+    /// How the encoder finds the feature points.
+    #[arg(long, value_enum, default_value_t = EncodeMethod::Learned)]
+    pub method: EncodeMethod,
     /// Texture method.
     #[arg(long, value_enum, default_value_t = TextureMethod::Blended)]
     pub texture: TextureMethod,
@@ -143,9 +149,12 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
             },
             ..Default::default()
         },
+        encode: EncodeOptions {
+            method: args.method,
+            ..Default::default()
+        },
         texture: args.texture,
         texture_size: args.texture_size,
-        ..Default::default()
     };
     let built = build(
         &generic,
@@ -183,10 +192,14 @@ pub fn run(args: BuildArgs) -> Result<(), CliError> {
         "measures": built.personalized.measures,
         "params": built.encoding.as_ref().map(|e| serde_json::to_value(&e.params).unwrap_or_default()),
         "fapu": built.encoding.as_ref().map(|e| serde_json::to_value(&e.fapu).unwrap_or_default()),
+        "method": built.encoding.as_ref().map(|e| e.method),
+        "checks": built.encoding.as_ref().map(|e| serde_json::to_value(&e.checks).unwrap_or_default()),
+        "profile_mirrored": built.encoding.as_ref().map(|e| e.profile_mirrored),
         "options": {
             "personalize": opts.personalize,
             "texture": opts.texture,
             "texture_size": opts.texture_size,
+            "method": opts.encode.method,
         },
         "warnings": built.personalized.warnings,
         "model": model,

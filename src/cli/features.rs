@@ -1,13 +1,17 @@
-//! `mimic features --front F --profile P --json OUT.json [--debug DIR]`: runs the
-//! encoder on a photo pair and writes the points, confidences, alignment, FDP,
-//! FAPUs and §5.2 parameters as JSON; `--debug` also writes the intermediate
-//! intensity/edge images and point overlays. No detection logic lives here.
+//! `mimic features --front F --profile P --json OUT.json [--method learned|thesis]
+//! [--debug DIR]`: runs the encoder on a photo pair — the same decoding and
+//! `encoder::encode_photos` as `POST /v1/encode` and `mimic build` — and writes
+//! the points, confidences, alignment, FDP, FAPUs, §5.2 parameters, method and
+//! checks as JSON; `--debug` also writes the intermediate intensity/edge images
+//! and point overlays. A refused pair is an error with the refusal's text. No
+//! detection logic lives here.
 
 use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::encoder::{self, correct, Corrections, EncodeOptions, View};
+use crate::encoder::{self, correct, intake, Corrections, EncodeMethod, EncodeOptions, View};
+use crate::personalize::build::decode_pair;
 
 use super::CliError;
 
@@ -29,6 +33,9 @@ pub struct FeaturesArgs {
     /// JSON file with user-fixed points: {"front": {"8.3": [x, y]}, "profile": {…}}.
     #[arg(long)]
     pub corrections: Option<PathBuf>,
+    /// How the encoder finds the feature points.
+    #[arg(long, value_enum, default_value_t = EncodeMethod::Learned)]
+    pub method: EncodeMethod,
 }
 
 fn file_name(p: &std::path::Path) -> String {
@@ -39,7 +46,10 @@ fn file_name(p: &std::path::Path) -> String {
 
 /// Runs the subcommand.
 pub fn run(args: &FeaturesArgs) -> Result<(), CliError> {
-    let opts = EncodeOptions::default();
+    let opts = EncodeOptions {
+        method: args.method,
+        ..EncodeOptions::default()
+    };
     let front = std::fs::read(&args.front).map_err(|e| format!("{}: {e}", args.front.display()))?;
     let profile =
         std::fs::read(&args.profile).map_err(|e| format!("{}: {e}", args.profile.display()))?;
@@ -50,15 +60,19 @@ pub fn run(args: &FeaturesArgs) -> Result<(), CliError> {
         }
         None => Corrections::default(),
     };
-    let f = correct::analyse(&front, View::Front, &opts)?;
-    let p = correct::analyse(&profile, View::Profile, &opts)?;
-    let mut enc = correct::finish(f.points.clone(), p.points.clone(), &corrections)?;
+    let (front, profile) = decode_pair(&front, &profile, opts.max_pixels)?;
+    let mut enc = encoder::encode_photos(&front, &profile, &opts, &corrections)?;
     enc.front.image = file_name(&args.front);
     enc.profile.image = file_name(&args.profile);
     if let Some(dir) = &args.debug {
         std::fs::create_dir_all(dir)?;
-        for (a, name, pts) in [(&f, "front", &enc.front), (&p, "profile", &enc.profile)] {
-            encoder::debug::save_intermediates(&a.work, &a.fg, &a.skin, dir, name)?;
+        for (rgb, view, pts) in [
+            (&front, View::Front, &enc.front),
+            (&profile, View::Profile, &enc.profile),
+        ] {
+            let a = correct::analyse_work(intake::from_rgb8(rgb, opts.working_size), view, &opts)?;
+            let name = view.to_string();
+            encoder::debug::save_intermediates(&a.work, &a.fg, &a.skin, dir, &name)?;
             encoder::debug::save_overlay(
                 &a.work,
                 pts,

@@ -1,19 +1,22 @@
-//! The whole photo-pair → personalised-face pipeline, for `mimic build` and
-//! the server: decode the photos, find (or take) the feature points, combine
-//! the views into 3D targets, personalise the generic model, make the
-//! texture. Rendering previews and writing files are left to the caller
-//! (see [`super::preview`] and [`super::export`]).
+//! The whole photo-pair → personalised-face pipeline, the one that `mimic
+//! build`, `POST /v1/models` and `PUT /v1/models/{id}/features` all run:
+//! decode each photo once (full resolution, EXIF orientation applied), find
+//! (or take) the feature points on those pixels, combine the views into 3D
+//! targets, personalise the generic model, and make the texture from the
+//! same pixels the points were measured on. Rendering previews, writing
+//! files and storing models are left to the caller (see [`super::preview`]
+//! and [`super::export`]); upload checks are the server's.
 
 use super::texture::{blended_texture, thesis_texture, Photo, TextureError};
 use super::views::{targets_from_views, ViewAlignment, ViewsError};
-use super::{personalize, PersonalizeError, PersonalizeOptions, Personalized};
-use crate::encoder::{encode_with_corrections, Corrections, EncodeError, EncodeOptions, Encoding};
+use super::{personalize, PersonalizeError, PersonalizeOptions, PersonalizeWarning, Personalized};
+use crate::encoder::intake::decode_oriented;
+use crate::encoder::{encode_photos, Corrections, EncodeError, EncodeOptions, Encoding, View};
 use crate::face::{FaceModel, FeatureId};
 use glam::Vec2;
-use image::{DynamicImage, ImageDecoder, ImageReader, RgbaImage};
+use image::{DynamicImage, RgbImage, RgbaImage};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use std::io::Cursor;
 
 /// Which texture method to use.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
@@ -46,11 +49,50 @@ impl Default for BuildOptions {
     }
 }
 
-/// Points per view in photo pixels, as `mimic features` writes them.
+/// Points per view in photo pixels (of the oriented photo), as `mimic
+/// features` writes them.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ViewFeatures {
     pub front: BTreeMap<FeatureId, Vec2>,
     pub profile: BTreeMap<FeatureId, Vec2>,
+}
+
+impl ViewFeatures {
+    /// Whether both views are complete enough to skip the encoder
+    /// (≥ 20 frontal and 8 profile points).
+    pub fn is_complete(&self) -> bool {
+        self.front.len() >= 20 && self.profile.len() >= 8
+    }
+
+    /// The points as encoder corrections (points the encoder must keep).
+    pub fn to_corrections(&self) -> Corrections {
+        let raw =
+            |m: &BTreeMap<FeatureId, Vec2>| m.iter().map(|(k, v)| (*k, v.to_array())).collect();
+        Corrections {
+            front: raw(&self.front),
+            profile: raw(&self.profile),
+        }
+    }
+
+    /// Encoder corrections as points.
+    pub fn from_corrections(c: &Corrections) -> ViewFeatures {
+        ViewFeatures {
+            front: to_vec2(&c.front),
+            profile: to_vec2(&c.profile),
+        }
+    }
+
+    /// The points of an encoder result.
+    pub fn from_encoding(enc: &Encoding) -> ViewFeatures {
+        ViewFeatures {
+            front: to_vec2(&enc.front.points),
+            profile: to_vec2(&enc.profile.points),
+        }
+    }
+}
+
+fn to_vec2(points: &BTreeMap<FeatureId, [f32; 2]>) -> BTreeMap<FeatureId, Vec2> {
+    points.iter().map(|(k, p)| (*k, Vec2::from(*p))).collect()
 }
 
 /// A personalised face with everything needed to rebuild or inspect it.
@@ -61,6 +103,8 @@ pub struct Built {
     pub view_alignment: ViewAlignment,
     /// The encoder's result when it ran.
     pub encoding: Option<Encoding>,
+    /// The decoded, oriented photos (the profile mirrored when the encoder
+    /// mirrored it): the pixels `features` refer to.
     pub front_photo: RgbaImage,
     pub profile_photo: RgbaImage,
 }
@@ -68,18 +112,7 @@ pub struct Built {
 /// Why a build failed.
 #[derive(Debug, thiserror::Error)]
 pub enum BuildError {
-    #[error("{view} photo: {source}")]
-    Photo {
-        view: &'static str,
-        source: image::ImageError,
-    },
-    #[error("{view} photo: {width}×{height} is more than the limit of {max} pixels")]
-    PhotoTooBig {
-        view: &'static str,
-        width: u32,
-        height: u32,
-        max: u64,
-    },
+    /// A photo could not be decoded, or what it shows was refused.
     #[error(transparent)]
     Encode(#[from] EncodeError),
     #[error("combining the views: {0}")]
@@ -90,44 +123,24 @@ pub enum BuildError {
     Texture(#[from] TextureError),
 }
 
-/// Decodes a photo with EXIF orientation applied (the encoder's pixel frame),
-/// refusing more than `max_pixels` before decoding.
-pub fn decode_photo(
-    bytes: &[u8],
-    view: &'static str,
+/// Decodes both photos once: full resolution, EXIF orientation applied,
+/// sizes checked before decoding (the encoder's pixel frame).
+pub fn decode_pair(
+    front: &[u8],
+    profile: &[u8],
     max_pixels: u64,
-) -> Result<RgbaImage, BuildError> {
-    let err = |source| BuildError::Photo { view, source };
-    let mut reader = ImageReader::new(Cursor::new(bytes))
-        .with_guessed_format()
-        .map_err(|e| err(image::ImageError::IoError(e)))?;
-    let mut limits = image::Limits::default();
-    limits.max_alloc = Some(max_pixels.saturating_mul(4).saturating_add(64 << 20));
-    reader.limits(limits);
-    let mut decoder = reader.into_decoder().map_err(err)?;
-    let (width, height) = decoder.dimensions();
-    if u64::from(width) * u64::from(height) > max_pixels {
-        return Err(BuildError::PhotoTooBig {
-            view,
-            width,
-            height,
-            max: max_pixels,
-        });
-    }
-    let orientation = decoder.orientation().map_err(err)?;
-    let mut img = DynamicImage::from_decoder(decoder).map_err(err)?;
-    img.apply_orientation(orientation);
-    Ok(img.to_rgba8())
+) -> Result<(RgbImage, RgbImage), EncodeError> {
+    Ok((
+        decode_oriented(front, View::Front, max_pixels)?,
+        decode_oriented(profile, View::Profile, max_pixels)?,
+    ))
 }
 
-fn to_vec2(points: &BTreeMap<FeatureId, [f32; 2]>) -> BTreeMap<FeatureId, Vec2> {
-    points.iter().map(|(k, p)| (*k, Vec2::from(*p))).collect()
-}
-
-/// Runs the pipeline. `features`, when given, are the (corrected) points of
-/// both views: complete sets (≥ 20 frontal and 8 profile points) are used as
-/// they are, smaller ones are fixed points for the encoder, which finds the
-/// rest. `progress` receives one line per step.
+/// Runs the pipeline on photo files. `features`, when given, are the
+/// (corrected) points of both views: complete sets (see
+/// [`ViewFeatures::is_complete`]) are used as they are, smaller ones are
+/// fixed points for the encoder, which finds the rest. `progress` receives
+/// one line per step.
 pub fn build(
     generic: &FaceModel,
     front: &[u8],
@@ -137,45 +150,96 @@ pub fn build(
     progress: &mut dyn FnMut(&str),
 ) -> Result<Built, BuildError> {
     progress("decoding the photos");
-    let front_photo = decode_photo(front, "frontal", opts.encode.max_pixels)?;
-    let profile_photo = decode_photo(profile, "profile", opts.encode.max_pixels)?;
-    let complete = features.filter(|f| f.front.len() >= 20 && f.profile.len() >= 8);
-    let (points, encoding) = match complete {
+    let (front, profile) = decode_pair(front, profile, opts.encode.max_pixels)?;
+    build_decoded(generic, front, profile, features, opts, progress)
+}
+
+/// [`build`] on photos already decoded by [`decode_pair`].
+pub fn build_decoded(
+    generic: &FaceModel,
+    front: RgbImage,
+    profile: RgbImage,
+    features: Option<&ViewFeatures>,
+    opts: &BuildOptions,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Built, BuildError> {
+    let (points, encoding) = match features.filter(|f| f.is_complete()) {
         Some(f) => {
             progress("using the given feature points");
             (f.clone(), None)
         }
         None => {
-            progress("finding feature points (encoder)");
-            let corrections = Corrections {
-                front: features
-                    .map(|f| f.front.iter().map(|(k, v)| (*k, v.to_array())).collect())
-                    .unwrap_or_default(),
-                profile: features
-                    .map(|f| f.profile.iter().map(|(k, v)| (*k, v.to_array())).collect())
-                    .unwrap_or_default(),
-            };
-            let enc = encode_with_corrections(front, profile, &opts.encode, &corrections)?;
-            let pts = ViewFeatures {
-                front: to_vec2(&enc.front.points),
-                profile: to_vec2(&enc.profile.points),
-            };
-            (pts, Some(enc))
+            progress(&format!(
+                "finding feature points (encoder, {} method)",
+                opts.encode.method
+            ));
+            let fixed = features
+                .map(ViewFeatures::to_corrections)
+                .unwrap_or_default();
+            let enc = encode_photos(&front, &profile, &opts.encode, &fixed)?;
+            (ViewFeatures::from_encoding(&enc), Some(enc))
         }
     };
     progress("combining the views into 3D feature points");
     let (targets, view_alignment) = targets_from_views(&points.front, &points.profile)?;
     progress("deforming the generic face (regions, muscles, jaw, eyes)");
     let mut personalized = personalize(generic, &targets, &opts.personalize)?;
+    let front_photo = DynamicImage::ImageRgb8(front).into_rgba8();
+    let mut profile_photo = DynamicImage::ImageRgb8(profile).into_rgba8();
+    if encoding.as_ref().is_some_and(|e| e.profile_mirrored) {
+        image::imageops::flip_horizontal_in_place(&mut profile_photo);
+    }
+    let photos = [&front_photo, &profile_photo];
+    let texture = texture(&mut personalized, photos, &points, opts, progress)?;
+    Ok(Built {
+        personalized,
+        texture,
+        features: points,
+        view_alignment,
+        encoding,
+        front_photo,
+        profile_photo,
+    })
+}
+
+/// Makes the texture from the photos and sets the model's texture coordinates.
+fn texture(
+    personalized: &mut Personalized,
+    [front, profile]: [&RgbaImage; 2],
+    points: &ViewFeatures,
+    opts: &BuildOptions,
+    progress: &mut dyn FnMut(&str),
+) -> Result<RgbaImage, TextureError> {
     progress(match opts.texture {
         TextureMethod::Thesis => "texturing (thesis: frontal photo)",
         TextureMethod::Blended => "texturing (frontal + profile, multiresolution blend)",
     });
-    // Photo points in the model's reading of the eye corners.
-    let (mut fpts, mut ppts) = (points.front.clone(), points.profile.clone());
-    for w in &personalized.warnings {
-        if let super::PersonalizeWarning::CornerConventionSwapped { a, b } = w {
-            for m in [&mut fpts, &mut ppts] {
+    let points = in_model_reading(points, &personalized.warnings);
+    let fphoto = Photo {
+        image: front,
+        points: &points.front,
+    };
+    let pphoto = Photo {
+        image: profile,
+        points: &points.profile,
+    };
+    let model = &personalized.model;
+    let tex = match opts.texture {
+        TextureMethod::Thesis => thesis_texture(model, fphoto, opts.texture_size)?,
+        TextureMethod::Blended => blended_texture(model, fphoto, pphoto, opts.texture_size)?,
+    };
+    personalized.model.uvs = Some(tex.uvs);
+    Ok(tex.image)
+}
+
+/// The photo points in the model's reading of the eye corners: where
+/// personalisation swapped a pair ([`PersonalizeWarning::CornerConventionSwapped`]),
+/// the photo points are swapped the same way so the texture fits.
+fn in_model_reading(points: &ViewFeatures, warnings: &[PersonalizeWarning]) -> ViewFeatures {
+    let mut out = points.clone();
+    for w in warnings {
+        if let PersonalizeWarning::CornerConventionSwapped { a, b } = w {
+            for m in [&mut out.front, &mut out.profile] {
                 let (pa, pb) = (m.remove(a), m.remove(b));
                 if let Some(p) = pa {
                     m.insert(*b, p);
@@ -186,27 +250,5 @@ pub fn build(
             }
         }
     }
-    let fphoto = Photo {
-        image: &front_photo,
-        points: &fpts,
-    };
-    let pphoto = Photo {
-        image: &profile_photo,
-        points: &ppts,
-    };
-    let model = &personalized.model;
-    let tex = match opts.texture {
-        TextureMethod::Thesis => thesis_texture(model, fphoto, opts.texture_size)?,
-        TextureMethod::Blended => blended_texture(model, fphoto, pphoto, opts.texture_size)?,
-    };
-    personalized.model.uvs = Some(tex.uvs);
-    Ok(Built {
-        personalized,
-        texture: tex.image,
-        features: points,
-        view_alignment,
-        encoding,
-        front_photo,
-        profile_photo,
-    })
+    out
 }
