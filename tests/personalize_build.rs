@@ -1,7 +1,9 @@
 //! `mimic build` end to end on synthetic photos (no reference data): the
 //! built-in face projected orthographically gives a frontal and a profile
 //! "photo" and their feature points; the command must write every output,
-//! and `model.json` must hold a valid, still animatable model.
+//! and `model.json` must hold a valid, still animatable model. A pair in which
+//! no face can be found is refused by `mimic build` and `mimic features` with
+//! the encoder's words (the server's 422 detail) and exit code 1.
 
 use image::{Rgba, RgbaImage};
 use mimic::face::generic::{builtin, Lod};
@@ -124,5 +126,40 @@ fn a_broken_features_file_is_reported_with_its_line_and_column() {
     assert!(!run.status.success());
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(stderr.contains("line 2"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_pair_without_a_face_is_refused_with_the_encoders_words_and_exit_code_1() {
+    let dir = temp_dir("build-refused");
+    let grey = RgbaImage::from_pixel(256, 256, Rgba([128, 128, 128, 255]));
+    let photo = dir.join("grey.png");
+    grey.save(&photo).unwrap();
+    let bytes = std::fs::read(&photo).unwrap();
+    let opts = mimic::encoder::EncodeOptions::default();
+    let words = mimic::encoder::encode_pair(&bytes, &bytes, &opts)
+        .unwrap_err()
+        .to_string();
+    assert!(words.contains("no head found"), "{words}");
+    let runs: [&[&str]; 3] = [
+        &["build", "--out", "x"],
+        &["build", "--method", "thesis", "--out", "x"],
+        &["features", "--json", "f.json"],
+    ];
+    for args in runs {
+        let run = Command::new(env!("CARGO_BIN_EXE_mimic"))
+            .current_dir(&dir)
+            .args(args)
+            .args(["--front", "grey.png", "--profile", "grey.png"])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(&format!("error: {words}")),
+            "{args:?}: {stderr}"
+        );
+        assert!(!dir.join("x").exists() && !dir.join("f.json").exists());
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

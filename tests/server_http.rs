@@ -28,20 +28,6 @@ async fn bad_request(addr: std::net::SocketAddr, path: &str) -> Vec<u8> {
     body
 }
 
-fn multipart(fields: &[(&str, &[u8])]) -> (String, Vec<u8>) {
-    let boundary = "mimic-test-boundary-7f3a";
-    let mut body = Vec::new();
-    for (name, data) in fields {
-        body.extend_from_slice(
-            format!("--{boundary}\r\nContent-Disposition: form-data; name=\"{name}\"; filename=\"{name}.bin\"\r\nContent-Type: application/octet-stream\r\n\r\n").as_bytes(),
-        );
-        body.extend_from_slice(data);
-        body.extend_from_slice(b"\r\n");
-    }
-    body.extend_from_slice(format!("--{boundary}--\r\n").as_bytes());
-    (format!("multipart/form-data; boundary={boundary}"), body)
-}
-
 fn png(width: u32, height: u32) -> Vec<u8> {
     let img = image::RgbImage::from_pixel(width, height, image::Rgb([200, 150, 120]));
     let mut out = std::io::Cursor::new(Vec::new());
@@ -420,5 +406,109 @@ async fn every_documented_path_is_routed_and_index_is_served() {
         serde_json::from_slice::<serde_json::Value>(&body).unwrap()["status"],
         "ok"
     );
+    server.shutdown().await;
+}
+
+/// The models in a test server's data folder.
+fn stored_models(data: &std::path::Path) -> Vec<std::path::PathBuf> {
+    std::fs::read_dir(data.join("models"))
+        .map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect())
+        .unwrap_or_default()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_photo_without_a_face_is_refused_with_422_naming_the_photo() {
+    let mut cfg = config("no-face");
+    cfg.upload_burst = 100;
+    let data = cfg.data_dir.clone();
+    let server = TestServer::start(cfg).await;
+    // A flat grey pair: valid images in which nothing stands out.
+    let grey = png(256, 256);
+    let opts = mimic::encoder::EncodeOptions::default();
+    let expected = mimic::encoder::encode_pair(&grey, &grey, &opts)
+        .unwrap_err()
+        .to_string();
+    let (ctype, body) = multipart(&[("front", &grey), ("profile", &grey)]);
+    for path in ["/v1/encode", "/v1/models"] {
+        let (status, headers, resp) = http(server.addr, "POST", path, &ctype, &body).await;
+        assert_eq!(status, 422, "{path}: {}", String::from_utf8_lossy(&resp));
+        is_problem(&headers, &resp, 422);
+        let p: serde_json::Value = serde_json::from_slice(&resp).unwrap();
+        assert_eq!(
+            p["detail"],
+            expected.as_str(),
+            "{path}: the encoder's words"
+        );
+        assert!(expected.contains("no head found"), "{expected}");
+        assert_eq!(p["refusal"], "no_face", "{p}");
+        assert_eq!(p["view"], "front", "{p}");
+    }
+    assert!(
+        stored_models(&data).is_empty(),
+        "a refused build stores nothing"
+    );
+    server.shutdown().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_refused_rebuild_keeps_the_previous_model() {
+    let cfg = config("refused-put");
+    let data = cfg.data_dir.clone();
+    let server = TestServer::start(cfg).await;
+    let id = upload_model(server.addr, &test_face()).await;
+    // Give the stored model photos in which no face can be found.
+    let dir = data.join("models").join(&id);
+    std::fs::write(dir.join("front.img"), png(256, 256)).unwrap();
+    std::fs::write(dir.join("profile.img"), png(256, 256)).unwrap();
+    let before = std::fs::read(dir.join("model.json")).unwrap();
+    let (_, _, mesh0) = http(
+        server.addr,
+        "GET",
+        &format!("/v1/models/{id}/mesh"),
+        "",
+        b"",
+    )
+    .await;
+    let fix = br#"{"front": {"2.1": [128, 200]}}"#;
+    let path = format!("/v1/models/{id}/features");
+    let (status, headers, resp) = http(server.addr, "PUT", &path, "application/json", fix).await;
+    assert_eq!(status, 422, "{}", String::from_utf8_lossy(&resp));
+    is_problem(&headers, &resp, 422);
+    let p: serde_json::Value = serde_json::from_slice(&resp).unwrap();
+    assert_eq!(p["refusal"], "no_face", "{p}");
+    assert_eq!(std::fs::read(dir.join("model.json")).unwrap(), before);
+    assert!(!dir.join("texture.png").exists());
+    let (status, _, mesh1) = http(
+        server.addr,
+        "GET",
+        &format!("/v1/models/{id}/mesh"),
+        "",
+        b"",
+    )
+    .await;
+    assert_eq!(status, 200);
+    assert_eq!(mesh0, mesh1, "the served model is unchanged");
+    server.shutdown().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_unknown_method_or_texture_size_is_a_400_naming_the_allowed_values() {
+    let mut cfg = config("bad-method");
+    cfg.upload_burst = 100;
+    let server = TestServer::start(cfg).await;
+    let good = png(64, 64);
+    for (field, value, allowed) in [
+        ("method", &b"magic"[..], "learned, thesis"),
+        ("texture_size", &b"100000"[..], "16 to 2048"),
+    ] {
+        let (ctype, body) = multipart(&[("front", &good), ("profile", &good), (field, value)]);
+        for path in ["/v1/encode", "/v1/models"] {
+            let (status, headers, resp) = http(server.addr, "POST", path, &ctype, &body).await;
+            assert_eq!(status, 400, "{path} {field}");
+            is_problem(&headers, &resp, 400);
+            let detail = String::from_utf8_lossy(&resp);
+            assert!(detail.contains(allowed), "{path}: {detail}");
+        }
+    }
     server.shutdown().await;
 }

@@ -10,20 +10,6 @@ use mimic_proto::session::{ClientEvent, ClientSession};
 use mimic_proto::*;
 use server_util::*;
 
-fn multipart(fields: &[(&str, &[u8])]) -> (String, Vec<u8>) {
-    let boundary = "mimic-ref-boundary-91c2";
-    let mut body = Vec::new();
-    for (name, data) in fields {
-        body.extend_from_slice(
-            format!("--{boundary}\r\nContent-Disposition: form-data; name=\"{name}\"; filename=\"{name}.jpg\"\r\nContent-Type: image/jpeg\r\n\r\n").as_bytes(),
-        );
-        body.extend_from_slice(data);
-        body.extend_from_slice(b"\r\n");
-    }
-    body.extend_from_slice(format!("--{boundary}--\r\n").as_bytes());
-    (format!("multipart/form-data; boundary={boundary}"), body)
-}
-
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn photo_model_is_built_corrected_and_animated_over_the_network() {
     let Some(faces) = common::reference("reference/faces/london_frll") else {

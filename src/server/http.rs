@@ -3,17 +3,20 @@
 //! `/healthz`, `/metrics` and the embedded browser client at `/`.
 //!
 //! Handlers validate input, run CPU work on the bounded worker pool and
-//! answer errors as problem+json. Photo-based building is in `build`.
+//! answer errors as problem+json. Model building is in `build`; the helpers
+//! every handler shares (body limit, worker pool, storing) are in `requests`.
 
 use super::assets;
 use super::export;
-use super::models::{ModelLookupError, ModelMeta, ServedModel, BUILTIN};
+use super::models::{ServedModel, BUILTIN};
 use super::problem::Problem;
+use super::requests::{
+    check_upload, created, on_pool, read_body, served, store_model, ApiResult, Provenance,
+};
 use super::{stream, AppState};
 use crate::face::FaceModel;
 use crate::pose::{FaceState, Poser};
 use crate::store::{ModelId, META_KEY};
-use axum::body::{Body, Bytes};
 use axum::extract::{ConnectInfo, Path, Query, Request, State};
 use axum::http::{header, HeaderValue, StatusCode, Uri};
 use axum::middleware::{self, Next};
@@ -26,9 +29,7 @@ use std::collections::HashMap;
 use std::net::SocketAddr;
 use std::sync::atomic::Ordering;
 use std::sync::Arc;
-use std::time::{Instant, SystemTime, UNIX_EPOCH};
-
-type ApiResult<T> = Result<T, Problem>;
+use std::time::Instant;
 
 /// All routes.
 pub fn router(state: Arc<AppState>) -> Router {
@@ -146,50 +147,6 @@ async fn openapi() -> Response {
     r
 }
 
-/// Reads the whole body up to the configured limit (413 beyond it).
-pub async fn read_body(state: &AppState, body: Body) -> ApiResult<Bytes> {
-    axum::body::to_bytes(body, state.config.max_body)
-        .await
-        .map_err(|_| {
-            Problem::too_large(format!(
-                "request body exceeds {} bytes",
-                state.config.max_body
-            ))
-        })
-}
-
-/// Takes an upload token for the client address (429 when exhausted).
-pub fn check_upload(state: &AppState, peer: SocketAddr) -> ApiResult<()> {
-    state
-        .uploads
-        .check(peer.ip())
-        .map_err(Problem::rate_limited)
-}
-
-/// Runs a blocking job on the worker pool (503 + Retry-After when full).
-pub async fn on_pool<R: Send + 'static>(
-    state: &AppState,
-    job: impl FnOnce() -> R + Send + 'static,
-) -> ApiResult<R> {
-    state
-        .pool
-        .run(job)
-        .await
-        .map_err(|_| Problem::busy(state.pool.retry_after_s()))
-}
-
-/// Looks a model up on the worker pool.
-pub async fn served(state: &Arc<AppState>, id: &str) -> ApiResult<Arc<ServedModel>> {
-    let models = state.models.clone();
-    let id = id.to_owned();
-    on_pool(state, move || models.get(&id))
-        .await?
-        .map_err(|e| match e {
-            ModelLookupError::NotFound(_) => Problem::not_found(e.to_string()),
-            other => Problem::internal(other.to_string()),
-        })
-}
-
 /// `POST /v1/models` with a JSON body.
 #[derive(Deserialize)]
 struct CreateModelJson {
@@ -198,50 +155,6 @@ struct CreateModelJson {
     model: Option<FaceModel>,
     /// Feature points and FDP for personalisation of the generic face.
     features: Option<serde_json::Value>,
-}
-
-pub fn now_s() -> u64 {
-    SystemTime::now()
-        .duration_since(UNIX_EPOCH)
-        .map(|d| d.as_secs())
-        .unwrap_or(0)
-}
-
-/// Writes a new model (blobs first, `meta.json` last) and answers `201`.
-pub fn store_model(
-    state: &AppState,
-    name: &str,
-    source: &str,
-    model: &FaceModel,
-    extra: &[(&str, Vec<u8>)],
-) -> ApiResult<Response> {
-    model
-        .validate()
-        .map_err(|e| Problem::unprocessable(format!("invalid model: {e}")))?;
-    let store = &state.models.store;
-    let io = |e: crate::store::StoreError| Problem::internal(e.to_string());
-    let id = store.create().map_err(io)?;
-    let json = serde_json::to_vec(model).map_err(|e| Problem::internal(e.to_string()))?;
-    store.put(&id, "model.json", &json).map_err(io)?;
-    for (key, bytes) in extra {
-        store.put(&id, key, bytes).map_err(io)?;
-    }
-    let meta = ModelMeta {
-        id: id.to_string(),
-        name: name.to_owned(),
-        source: source.to_owned(),
-        created: now_s(),
-        has_texture: extra.iter().any(|(k, _)| *k == "texture.png"),
-        vertex_count: model.positions.len(),
-        muscle_count: model.muscles.len(),
-    };
-    let meta_json = serde_json::to_vec(&meta).map_err(|e| Problem::internal(e.to_string()))?;
-    store.put(&id, META_KEY, &meta_json).map_err(io)?;
-    let mut r = (StatusCode::CREATED, Json(&meta)).into_response();
-    if let Ok(v) = HeaderValue::from_str(&format!("/v1/models/{id}")) {
-        r.headers_mut().insert(header::LOCATION, v);
-    }
-    Ok(r)
 }
 
 async fn create_model(
@@ -278,10 +191,17 @@ async fn create_model(
         (Some(model), _) => {
             let name = parsed.name.unwrap_or_else(|| model.name.clone());
             let st = state.clone();
-            on_pool(&state, move || {
-                store_model(&st, &name, "model", &model, &[])
-            })
-            .await?
+            let made = move || {
+                let source = Provenance {
+                    name: &name,
+                    source: "model",
+                    method: None,
+                    texture_size: None,
+                };
+                store_model(&st, &source, &model, &[])
+            };
+            let meta = on_pool(&state, made).await??;
+            Ok(created(&meta.id, &meta))
         }
         (None, Some(features)) => {
             super::build::create_from_features(state, parsed.name, features).await

@@ -8,6 +8,7 @@
 
 pub mod assets;
 pub mod build;
+pub mod build_errors;
 pub mod export;
 pub mod fanout;
 pub mod http;
@@ -17,8 +18,10 @@ pub mod models;
 pub mod openapi;
 pub mod pipeline;
 pub mod problem;
+pub mod requests;
 pub mod room;
 pub mod stream;
+pub mod upload;
 pub mod ws;
 
 use crate::store::{DiskStore, Store, StoreError};

@@ -3,8 +3,9 @@
 //! (quantisation box, model-init message, texture).
 //!
 //! Stored layout per model (see `store`): `model.json` (the [`FaceModel`] as
-//! JSON), optional `texture.png`, `features.json`, `front.jpg`, `profile.jpg`,
-//! and `meta.json` written last. Building models is `http`'s job.
+//! JSON), optional `texture.png`, `features.json` (the encoder result),
+//! `front.img`, `profile.img` (the uploaded photos as sent), and `meta.json`
+//! written last. Building models is `build`'s job.
 
 use crate::anim::FapRig;
 use crate::face::FaceModel;
@@ -37,6 +38,12 @@ pub struct ModelMeta {
     pub has_texture: bool,
     pub vertex_count: usize,
     pub muscle_count: usize,
+    /// The encoder method of a photo build; a rebuild uses the same one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method: Option<crate::encoder::EncodeMethod>,
+    /// The texture side of a photo build; a rebuild uses the same one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub texture_size: Option<u32>,
 }
 
 /// A model ready to stream and render.

@@ -56,7 +56,10 @@ pub fn document() -> Value {
     let photos = json!({"multipart/form-data": {"schema": {"type": "object", "required": ["front", "profile"],
         "properties": {"front": {"type": "string", "format": "binary", "description": "frontal photo (PNG/JPEG/WebP)"},
                        "profile": {"type": "string", "format": "binary", "description": "profile photo facing right"},
-                       "name": {"type": "string"}}}}});
+                       "name": {"type": "string"},
+                       "method": {"enum": ["learned", "thesis"], "description": "how the encoder finds the points (default learned)"},
+                       "texture_size": {"type": "integer", "minimum": 16, "maximum": 2048,
+                                        "description": "texture side of a built model (default 1024, as `mimic build`)"}}}}});
     let mut render_params = pose_params();
     let q = |name: &str, schema: Value, desc: &str| json!({"name": name, "in": "query", "required": false, "description": desc, "schema": schema});
     render_params.push(q(
@@ -96,7 +99,7 @@ pub fn document() -> Value {
             "/openapi.json": {"get": {"summary": "This document", "responses": {"200": {"description": "OpenAPI 3.1"}}}},
             "/v1/stream": {"get": {"summary": "WebSocket animation stream (proto/PROTOCOL.md)",
                 "responses": {"101": {"description": "switching protocols"}, "426": {"$ref": "#/components/responses/Problem"}}}},
-            "/v1/encode": {"post": {"summary": "Feature points, FDP, FAPUs and §5.2 parameters of a photo pair",
+            "/v1/encode": {"post": {"summary": "Feature points, FDP, FAPUs, §5.2 parameters, method and checks of a photo pair",
                 "requestBody": {"required": true, "content": photos},
                 "responses": with_problems(json!({"200": {"description": "encoder result", "content": {"application/json": {"schema": {"type": "object"}}}}}))}},
             "/v1/models": {"post": {"summary": "Build a model from photos, from features (JSON) or upload a complete model (JSON)",
@@ -106,7 +109,7 @@ pub fn document() -> Value {
                         "name": {"type": "string"},
                         "model": {"type": "object", "description": "a complete face model"},
                         "features": {"type": "object", "description": "feature points / FDP to personalise the generic face"}}}}}},
-                "responses": with_problems(json!({"201": {"description": "created; Location names the model",
+                "responses": with_problems(json!({"201": {"description": "created; Location names the model. A photo build also answers the encoder's `method`, `checks`, `profile_mirrored` and the personalisation `warnings`",
                     "content": {"application/json": {"schema": {"$ref": "#/components/schemas/ModelMeta"}}}}}))}},
             "/v1/models/{id}": {
                 "get": {"summary": "Model description", "parameters": [id_param()],
@@ -132,13 +135,16 @@ pub fn document() -> Value {
         },
         "components": {
             "schemas": {
-                "Problem": {"type": "object", "description": "RFC 9457 problem details",
+                "Problem": {"type": "object", "description": "RFC 9457 problem details. A refused photo pair (422) also has `refusal` (the kind, e.g. no_face) and `view` (front, profile or null for the pair).",
                     "properties": {"type": {"type": "string"}, "title": {"type": "string"},
-                                   "status": {"type": "integer"}, "detail": {"type": "string"}}},
+                                   "status": {"type": "integer"}, "detail": {"type": "string"},
+                                   "refusal": {"type": "string"}, "view": {"enum": ["front", "profile", null]}}},
                 "ModelMeta": {"type": "object", "properties": {
                     "id": {"type": "string"}, "name": {"type": "string"}, "source": {"type": "string"},
                     "created": {"type": "integer"}, "has_texture": {"type": "boolean"},
-                    "vertex_count": {"type": "integer"}, "muscle_count": {"type": "integer"}}}
+                    "vertex_count": {"type": "integer"}, "muscle_count": {"type": "integer"},
+                    "method": {"enum": ["learned", "thesis"], "description": "encoder method of a photo build (rebuilds reuse it)"},
+                    "texture_size": {"type": "integer"}}}
             },
             "responses": {
                 "Problem": {"description": "error", "content": {"application/problem+json": {"schema": {"$ref": "#/components/schemas/Problem"}}}},

@@ -1,8 +1,10 @@
 //! HTTP errors as RFC 9457 `application/problem+json` documents.
 //!
 //! Every handler returns `Result<_, Problem>`; a [`Problem`] carries the status,
-//! a short title, a detail for humans and optional `Retry-After`. This module
-//! does not decide which errors happen, only how they are written.
+//! a short title, a detail for humans, optional extension members (RFC 9457
+//! §3.2, e.g. `refusal` and `view` of a refused photo pair) and optional
+//! `Retry-After`. This module does not decide which errors happen, only how
+//! they are written.
 
 use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
@@ -17,6 +19,9 @@ pub struct Problem {
     pub title: String,
     pub status: u16,
     pub detail: String,
+    /// Extension members, written beside the standard ones.
+    #[serde(flatten)]
+    pub extensions: serde_json::Map<String, serde_json::Value>,
     #[serde(skip)]
     pub retry_after: Option<u64>,
 }
@@ -28,8 +33,14 @@ impl Problem {
             title: status.canonical_reason().unwrap_or("Error").to_owned(),
             status: status.as_u16(),
             detail: detail.into(),
+            extensions: serde_json::Map::new(),
             retry_after: None,
         }
+    }
+    /// The same problem with the extension member `key` set to `value`.
+    pub fn with(mut self, key: &str, value: impl Into<serde_json::Value>) -> Problem {
+        self.extensions.insert(key.to_owned(), value.into());
+        self
     }
     pub fn bad_request(detail: impl Into<String>) -> Problem {
         Problem::new(StatusCode::BAD_REQUEST, "bad-request", detail)

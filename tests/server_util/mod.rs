@@ -190,6 +190,21 @@ fn dechunk(mut b: &[u8]) -> Vec<u8> {
     out
 }
 
+/// A multipart/form-data body of `fields` (name, bytes): its content type and bytes.
+pub fn multipart(fields: &[(&str, &[u8])]) -> (String, Vec<u8>) {
+    let boundary = "mimic-test-boundary-7f3a";
+    let mut body = Vec::new();
+    for (name, data) in fields {
+        body.extend_from_slice(
+            format!("--{boundary}\r\nContent-Disposition: form-data; name=\"{name}\"; filename=\"{name}.bin\"\r\nContent-Type: application/octet-stream\r\n\r\n").as_bytes(),
+        );
+        body.extend_from_slice(data);
+        body.extend_from_slice(b"\r\n");
+    }
+    body.extend_from_slice(format!("--{boundary}--\r\n").as_bytes());
+    (format!("multipart/form-data; boundary={boundary}"), body)
+}
+
 /// Uploads `model` as JSON and returns its id.
 pub async fn upload_model(addr: SocketAddr, model: &FaceModel) -> String {
     let body = serde_json::to_vec(&serde_json::json!({"name": "t", "model": model})).unwrap();
