@@ -2,9 +2,11 @@
 // the detected points (coloured by confidence) in a display mode of choice,
 // drag points (the partner in the other photo follows in height), build the
 // model, correct it (PUT features → rebuild), preview it in 3D and download it.
+// A refused photo pair is shown on the photo it is about (see refusal.js).
 
 import * as api from './api.js';
 import { PointView, partnerHeight } from './points.js';
+import { placeFailure } from './refusal.js';
 import { Viewer } from './gl.js';
 
 const $ = (id) => document.getElementById(id);
@@ -45,9 +47,30 @@ export class BuildView {
     s.classList.toggle('error', error);
   }
 
+  /** Shows `text` (null: nothing) in the banner over photo `view`. */
+  banner(view, text) {
+    const b = $(`${view}-refusal`);
+    b.textContent = text || '';
+    b.hidden = !text;
+  }
+
+  /** A failed request: the status line, and a refusal on its photo(s). */
+  failed(error, what) {
+    const place = placeFailure(error, what);
+    this.banner('front', place.front);
+    this.banner('profile', place.profile);
+    this.status(place.status, true);
+  }
+
+  clearBanners() {
+    this.banner('front', null);
+    this.banner('profile', null);
+  }
+
   async setPhoto(view, file) {
     if (!file) return;
     this.files[view] = file;
+    this.clearBanners();
     const img = await api.loadImage(URL.createObjectURL(file));
     this.views[view].setPhoto(img);
     this.views[view].setDisplay($('display-mode').value, Number($('threshold').value));
@@ -65,7 +88,7 @@ export class BuildView {
       const n = Object.keys(this.encoding.front.points).length + Object.keys(this.encoding.profile.points).length;
       this.status(`${n} points found; drag any to correct it, then Build model`);
     } catch (e) {
-      this.status(`point detection failed: ${e.message}`, true);
+      this.failed(e, 'point detection failed');
     }
   }
 
@@ -110,9 +133,10 @@ export class BuildView {
         await api.putFeatures(this.modelId, this.corrections);
       }
       await this.showModel();
+      this.clearBanners();
       this.status(`model ${this.modelId} built`);
     } catch (e) {
-      this.status(`build failed: ${e.message}`, true);
+      this.failed(e, 'build failed');
     } finally {
       $('build-button').disabled = false;
     }
@@ -127,7 +151,7 @@ export class BuildView {
       this.status(`model ${this.modelId} rebuilt (${this.rebuilds})`);
       $('build-status').dataset.rebuilds = String(this.rebuilds);
     } catch (e) {
-      this.status(`rebuild failed: ${e.message}`, true);
+      this.failed(e, 'rebuild failed');
     }
   }
 

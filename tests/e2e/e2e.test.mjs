@@ -1,7 +1,8 @@
 // End-to-end test of the browser client in real headless Chromium: starts
 // `mimic serve`, builds a face from a photo pair in the Build view (London
 // set photos from ../shared, or without them photos the test makes by
-// rendering the built-in face), drags a point and waits for the rebuild, joins
+// rendering the built-in face), drags a point and waits for the rebuild, sees
+// a faceless frontal photo refused on that photo's panel, joins
 // one room as a WebGL vertex receiver and as a frame receiver, plays a FAP
 // file into it with the `mimic-call` CLI sender, and checks that the canvases
 // change between frames and the latency read-out shows a number. Screenshots
@@ -156,6 +157,30 @@ test('build: photos → points → model → drag a point → rebuild', async (t
   assert.ok(moved > 0, 'the rebuilt model has the same vertices as before the correction');
   await page.screenshot({ path: join(out, 'build-rebuilt.png'), fullPage: true });
   builtModel = await page.evaluate(() => window.mimic.build.modelId);
+  await page.close();
+});
+
+test('build: a photo without a face is refused on that photo', async () => {
+  const page = await newPage('refusal');
+  await page.goto(`${base}/#build`);
+  // A flat grey PNG made in the page: a valid image in which nothing stands out.
+  const grey = Buffer.from(await page.evaluate(() => {
+    const c = document.createElement('canvas');
+    c.width = 256; c.height = 256;
+    const ctx = c.getContext('2d');
+    ctx.fillStyle = 'rgb(128,128,128)';
+    ctx.fillRect(0, 0, 256, 256);
+    return c.toDataURL('image/png').split(',')[1];
+  }), 'base64');
+  const [, profile] = await photoPair();
+  await page.setInputFiles('#front-file', { name: 'grey.png', mimeType: 'image/png', buffer: grey });
+  await page.setInputFiles('#profile-file', profile);
+  await page.waitForSelector('#front-refusal:not([hidden])', { timeout: 60000 })
+    .catch(async (e) => { throw new Error(`${e.message}; status: ${await page.textContent('#build-status')}`); });
+  assert.match(await page.textContent('#front-refusal'), /front photo: no head found/);
+  assert.equal(await page.isHidden('#profile-refusal'), true, 'the refusal is shown on the frontal photo only');
+  assert.match(await page.textContent('#build-status'), /point detection failed: front photo: no head found/);
+  await page.screenshot({ path: join(out, 'build-refused.png'), fullPage: true });
   await page.close();
 });
 
