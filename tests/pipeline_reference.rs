@@ -210,7 +210,11 @@ async fn the_method_is_answered_stored_and_kept_by_a_rebuild() {
     assert_eq!(status, 201, "{}", String::from_utf8_lossy(&resp));
     let made: serde_json::Value = serde_json::from_slice(&resp).unwrap();
     assert_eq!(made["method"], "thesis", "{made}");
-    assert!(made["checks"]["profile"]["score"].is_number(), "{made}");
+    assert_eq!(made["encoding"]["method"], "thesis", "{made}");
+    assert!(
+        made["encoding"]["checks"]["profile"]["score"].is_number(),
+        "{made}"
+    );
     assert_eq!(made["texture_size"], 256);
     let id = made["id"].as_str().unwrap();
     let (_, _, png) = http(
@@ -237,9 +241,9 @@ async fn the_method_is_answered_stored_and_kept_by_a_rebuild() {
     .await;
     assert_eq!(status, 200, "{}", String::from_utf8_lossy(&resp));
     let rebuilt: serde_json::Value = serde_json::from_slice(&resp).unwrap();
-    assert_eq!(rebuilt["method"], "thesis", "{rebuilt}");
     assert_eq!(rebuilt["meta"]["method"], "thesis", "{rebuilt}");
-    assert!(rebuilt["checks"].is_object(), "{rebuilt}");
+    assert_eq!(rebuilt["encoding"]["method"], "thesis", "{rebuilt}");
+    assert!(rebuilt["encoding"]["checks"].is_object(), "{rebuilt}");
     let (_, _, png) = http(
         server.addr,
         "GET",

@@ -53,14 +53,14 @@ impl Made {
         Ok(out)
     }
 
-    /// The encoder's method, checks and the warnings, for a response.
+    /// For a response: `encoding` (the method that found the points, the
+    /// plausibility checks, whether the profile was mirrored; null without
+    /// photos) and the personalisation `warnings`.
     fn report(&self) -> Value {
-        json!({
-            "method": self.encoding.as_ref().map(|e| e.method),
-            "checks": self.encoding.as_ref().map(|e| &e.checks),
-            "profile_mirrored": self.encoding.as_ref().map(|e| e.profile_mirrored),
-            "warnings": self.warnings,
-        })
+        let encoding = self.encoding.as_ref().map(|e| {
+            json!({"method": e.method, "checks": e.checks, "profile_mirrored": e.profile_mirrored})
+        });
+        json!({"encoding": encoding, "warnings": self.warnings})
     }
 }
 
@@ -154,8 +154,9 @@ fn build_options(
 }
 
 /// `POST /v1/models` with multipart photos: build, then store the model,
-/// texture, encoder result and photos; `201` with the metadata, the method,
-/// the checks and the warnings.
+/// texture, encoder result and photos; `201` with the metadata (whose
+/// `method` is the one asked for, reused by rebuilds), the encoder's method
+/// and checks, and the warnings.
 pub async fn create_from_photos(state: Arc<AppState>, req: Request) -> ApiResult<Response> {
     let Upload {
         front,

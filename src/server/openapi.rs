@@ -109,7 +109,7 @@ pub fn document() -> Value {
                         "name": {"type": "string"},
                         "model": {"type": "object", "description": "a complete face model"},
                         "features": {"type": "object", "description": "feature points / FDP to personalise the generic face"}}}}}},
-                "responses": with_problems(json!({"201": {"description": "created; Location names the model. A photo build also answers the encoder's `method`, `checks`, `profile_mirrored` and the personalisation `warnings`",
+                "responses": with_problems(json!({"201": {"description": "created; Location names the model. A photo build also answers `encoding` (the encoder's `method`, `checks`, `profile_mirrored`) and the personalisation `warnings`",
                     "content": {"application/json": {"schema": {"$ref": "#/components/schemas/ModelMeta"}}}}}))}},
             "/v1/models/{id}": {
                 "get": {"summary": "Model description", "parameters": [id_param()],
@@ -119,7 +119,7 @@ pub fn document() -> Value {
             "/v1/models/{id}/features": {"put": {"summary": "Correct feature points and rebuild",
                 "parameters": [id_param()],
                 "requestBody": {"required": true, "content": {"application/json": {"schema": {"type": "object"}}}},
-                "responses": with_problems(json!({"200": {"description": "rebuilt model"}}))}},
+                "responses": with_problems(json!({"200": {"description": "rebuilt: `meta`, `encoding` (method, checks, profile_mirrored) and `warnings`; a failed or refused rebuild keeps the previous model"}}))}},
             "/v1/models/{id}/mesh": {"get": {"summary": "Posed mesh as JSON", "parameters": pose_params(),
                 "responses": with_problems(json!({"200": {"description": "positions, normals, triangles, uvs", "content": {"application/json": {"schema": {"type": "object"}}}}}))}},
             "/v1/models/{id}/mesh.obj": {"get": {"summary": "Posed mesh as Wavefront OBJ", "parameters": pose_params(),
