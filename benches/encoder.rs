@@ -34,6 +34,24 @@ fn bench(c: &mut Criterion) {
         c.bench_function("encode_pair london 001 (1350x1350 JPEG pair)", |b| {
             b.iter(|| encoder::encode_pair(&front, &profile, &opts))
         });
+        let thesis = EncodeOptions {
+            method: encoder::EncodeMethod::Thesis,
+            ..EncodeOptions::default()
+        };
+        c.bench_function("encode_pair london 001, thesis method", |b| {
+            b.iter(|| encoder::encode_pair(&front, &profile, &thesis))
+        });
+        let decoded = |bytes: &[u8], view| intake::decode_oriented(bytes, view, u64::MAX).unwrap();
+        let (f, p) = (
+            decoded(&front, View::Front),
+            decoded(&profile, View::Profile),
+        );
+        c.bench_function("stage learned front (decoded)", |b| {
+            b.iter(|| encoder::learned_front::analyse(&f, &opts).unwrap())
+        });
+        c.bench_function("stage learned profile (decoded)", |b| {
+            b.iter(|| encoder::learned_profile::analyse(&p, &opts).unwrap())
+        });
         stages(c, &front, &profile, &opts);
     }
     let blank = jpeg(&RgbImage::from_pixel(1350, 1350, Rgb([200, 200, 200])));

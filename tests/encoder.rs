@@ -8,7 +8,9 @@ use std::io::Cursor;
 use image::{ImageFormat, Rgb, RgbImage};
 use mimic::encoder::raster::{otsu, sobel, Plane};
 use mimic::encoder::{self, align, correct, eye_template, intake, segment, snake};
-use mimic::encoder::{Corrections, EncodeError, EncodeOptions, View, ViewPoints};
+use mimic::encoder::{
+    Corrections, EncodeError, EncodeMethod, EncodeOptions, Refusal, View, ViewPoints,
+};
 use mimic_proto::FeatureId;
 
 fn png(img: &RgbImage) -> Vec<u8> {
@@ -230,6 +232,16 @@ fn bad_photos_give_typed_errors_not_panics() {
     let opts = EncodeOptions::default();
     let blank = png(&RgbImage::from_pixel(600, 600, Rgb([200, 200, 200])));
     let err = encoder::encode_pair(&blank, &blank, &opts).unwrap_err();
+    assert_eq!(
+        err,
+        EncodeError::Refused(Refusal::NoFace { view: View::Front })
+    );
+    // The thesis method says why it found no head.
+    let thesis = EncodeOptions {
+        method: EncodeMethod::Thesis,
+        ..EncodeOptions::default()
+    };
+    let err = encoder::encode_pair(&blank, &blank, &thesis).unwrap_err();
     assert!(
         matches!(
             err,
@@ -256,7 +268,10 @@ fn bad_photos_give_typed_errors_not_panics() {
     for a in [png(&noise), png(&square)] {
         match encoder::encode_pair(&a, &a, &opts) {
             Ok(enc) => assert!(enc.front.mean_confidence() < 0.6, "confident on a non-face"),
-            Err(e) => assert!(matches!(e, EncodeError::NoFace { .. })),
+            Err(e) => assert!(
+                matches!(e, EncodeError::NoFace { .. } | EncodeError::Refused(_)),
+                "{e:?}"
+            ),
         }
     }
 }

@@ -31,7 +31,7 @@ fn overlays(report: &SetReport, dir: &Path) {
     std::fs::create_dir_all(out).unwrap();
     for (p, s) in faces::people(dir).iter().zip(&report.people) {
         let Ok(e) = &s.result else { continue };
-        let prof = e.profile_in_photo();
+        let prof = e.profile.clone();
         for (view, pts, truth, photo) in [
             (View::Front, &e.front, Some(&p.front_truth), p.photo("03")),
             (

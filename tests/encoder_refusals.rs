@@ -163,7 +163,7 @@ fn a_left_facing_profile_is_mirrored_not_refused() {
     assert!(!right.profile_mirrored);
     assert!(mirrored.profile_mirrored);
     // In the photo as given, the points are the right-facing ones mirrored.
-    let given = mirrored.profile_in_photo();
+    let given = mirrored.profile.clone();
     let w = profile.width() as f32;
     // (The detector is not exactly mirror-symmetric, so the analysis window
     // moves by a pixel or two.)

@@ -121,7 +121,7 @@ fn nme(p: &Person, view: View, photo: &[u8], truth: &Truth) -> Result<f32, Strin
         .map_err(|e| e.to_string())?;
     let pts = match view {
         View::Front => enc.front.clone(),
-        View::Profile => enc.profile_in_photo(),
+        View::Profile => enc.profile.clone(),
     };
     let errs = faces::score(Some(&pts), truth, view);
     Ok(faces::mean(

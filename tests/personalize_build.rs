@@ -136,17 +136,30 @@ fn a_pair_without_a_face_is_refused_with_the_encoders_words_and_exit_code_1() {
     let photo = dir.join("grey.png");
     grey.save(&photo).unwrap();
     let bytes = std::fs::read(&photo).unwrap();
-    let opts = mimic::encoder::EncodeOptions::default();
-    let words = mimic::encoder::encode_pair(&bytes, &bytes, &opts)
-        .unwrap_err()
-        .to_string();
-    assert!(words.contains("no head found"), "{words}");
-    let runs: [&[&str]; 3] = [
-        &["build", "--out", "x"],
-        &["build", "--method", "thesis", "--out", "x"],
-        &["features", "--json", "f.json"],
+    let words = |method| {
+        let opts = mimic::encoder::EncodeOptions {
+            method,
+            ..Default::default()
+        };
+        mimic::encoder::encode_pair(&bytes, &bytes, &opts)
+            .unwrap_err()
+            .to_string()
+    };
+    let (learned, thesis) = (
+        words(mimic::encoder::EncodeMethod::Learned),
+        words(mimic::encoder::EncodeMethod::Thesis),
+    );
+    assert!(
+        learned.contains("no face found in the front photo"),
+        "{learned}"
+    );
+    assert!(thesis.contains("no head found"), "{thesis}");
+    let runs: [(&[&str], &str); 3] = [
+        (&["build", "--out", "x"], &learned),
+        (&["build", "--method", "thesis", "--out", "x"], &thesis),
+        (&["features", "--json", "f.json"], &learned),
     ];
-    for args in runs {
+    for (args, words) in runs {
         let run = Command::new(env!("CARGO_BIN_EXE_mimic"))
             .current_dir(&dir)
             .args(args)

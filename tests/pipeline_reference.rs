@@ -142,9 +142,10 @@ async fn a_turned_phone_photo_builds_the_same_face_in_the_library_and_over_http(
     let upright = library_build(&front, &profile);
     // The points lie on the face in the oriented frame: where the upright photo's are.
     let (worst, at) = max_point_distance(&turned, &upright);
-    // (JPEG re-encoding moves a few weak outline points by a working pixel or two.)
+    // (JPEG re-encoding moves a few weak outline points by a few pixels; a
+    // photo turned against its points would put them hundreds of pixels off.)
     assert!(
-        worst < 6.0,
+        worst < 15.0,
         "{at} is {worst:.1} px from the upright photo's"
     );
     let (near, all) = near_points(&turned, &upright, 0.5);

@@ -439,7 +439,7 @@ async fn a_photo_without_a_face_is_refused_with_422_naming_the_photo() {
             expected.as_str(),
             "{path}: the encoder's words"
         );
-        assert!(expected.contains("no head found"), "{expected}");
+        assert!(expected.contains("no face found"), "{expected}");
         assert_eq!(p["refusal"], "no_face", "{p}");
         assert_eq!(p["view"], "front", "{p}");
     }

@@ -156,6 +156,9 @@ fn encode_learned(
         (p.detection.score, p.sharpness),
     );
     enc.checks.skin_tone_difference = (f.skin[0] - p.skin[0]).hypot(f.skin[1] - p.skin[1]);
+    if p.mirrored {
+        enc.profile = enc.profile.mirrored();
+    }
     Ok(enc)
 }
 

@@ -73,7 +73,8 @@ const SOFT: [FeatureId; 6] = [
 /// What the learned method found in a frontal photo.
 pub struct FrontView {
     pub points: ViewPoints,
-    /// The landmarks (photo pixels), mirror-averaged.
+    /// The landmarks (photo pixels, pixel centres at whole numbers like every
+    /// point of the encoder), mirror-averaged.
     pub mesh: Vec<[f32; 3]>,
     /// The lower of the two passes' face-presence scores.
     pub face_score: f32,
@@ -195,10 +196,13 @@ fn mirror_averaged_mesh(
     let mirror = learned::face_mesh(&flipped, &find_face::mirrored(face, photo.width()))
         .map_err(model_error)?;
     let back = mesh_fdp::unmirror(&mirror.points, photo.width());
-    Ok((
-        mesh_fdp::average(&direct.points, &back),
-        direct.face_score.min(mirror.face_score),
-    ))
+    // The models' coordinates put pixel i's centre at i + 0.5; the encoder's
+    // points put it at i.
+    let mesh = mesh_fdp::average(&direct.points, &back)
+        .into_iter()
+        .map(|p| [p[0] - 0.5, p[1] - 0.5, p[2]])
+        .collect();
+    Ok((mesh, direct.face_score.min(mirror.face_score)))
 }
 
 /// The window the head's outline is measured in: the face at the size and

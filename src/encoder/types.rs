@@ -273,10 +273,10 @@ pub struct Encoding {
     /// Plausibility of each view and of the pair.
     #[serde(default)]
     pub checks: Plausibility,
-    /// True when the profile photo faced image-left and was mirrored so the
-    /// face points right. `profile` points are then in the *mirrored* photo's
-    /// pixels (x' = width − x); [`Encoding::profile_in_photo`] gives them in
-    /// the photo as given.
+    /// True when the profile photo faced image-left and was analysed
+    /// mirrored, so the face points right. `profile` points are always in
+    /// the photo as given; [`Encoding::profile_facing_right`] gives them in
+    /// the mirrored photo, the frame the model is built in.
     #[serde(default)]
     pub profile_mirrored: bool,
 }
@@ -286,9 +286,9 @@ fn thesis_method() -> EncodeMethod {
 }
 
 impl Encoding {
-    /// The profile points in the pixels of the profile photo as it was given
-    /// (un-mirrored when [`Encoding::profile_mirrored`]).
-    pub fn profile_in_photo(&self) -> ViewPoints {
+    /// The profile points of a face looking image-right: mirrored (x' =
+    /// width − x, and the photo with them) when [`Encoding::profile_mirrored`].
+    pub fn profile_facing_right(&self) -> ViewPoints {
         if self.profile_mirrored {
             self.profile.mirrored()
         } else {

@@ -103,8 +103,8 @@ pub struct Built {
     pub view_alignment: ViewAlignment,
     /// The encoder's result when it ran.
     pub encoding: Option<Encoding>,
-    /// The decoded, oriented photos (the profile mirrored when the encoder
-    /// mirrored it): the pixels `features` refer to.
+    /// The decoded, oriented photos as given: the pixels `features` refer
+    /// to (the texture used the profile mirrored when the encoder mirrored it).
     pub front_photo: RgbaImage,
     pub profile_photo: RgbaImage,
 }
@@ -154,6 +154,15 @@ pub fn build(
     build_decoded(generic, front, profile, features, opts, progress)
 }
 
+/// Profile points of the horizontally mirrored photo of width `width`.
+fn mirror_points(points: &BTreeMap<FeatureId, Vec2>, width: u32) -> BTreeMap<FeatureId, Vec2> {
+    let w = width as f32;
+    points
+        .iter()
+        .map(|(id, p)| (*id, Vec2::new(w - p.x, p.y)))
+        .collect()
+}
+
 /// [`build`] on photos already decoded by [`decode_pair`].
 pub fn build_decoded(
     generic: &FaceModel,
@@ -180,17 +189,41 @@ pub fn build_decoded(
             (ViewFeatures::from_encoding(&enc), Some(enc))
         }
     };
+    // The model is built from a profile looking image-right: a mirrored
+    // profile's points and pixels are mirrored for it.
+    let mirrored = encoding.as_ref().is_some_and(|e| e.profile_mirrored);
+    let facing_right = if mirrored {
+        ViewFeatures {
+            front: points.front.clone(),
+            profile: mirror_points(&points.profile, profile.width()),
+        }
+    } else {
+        points.clone()
+    };
     progress("combining the views into 3D feature points");
-    let (targets, view_alignment) = targets_from_views(&points.front, &points.profile)?;
+    let (targets, view_alignment) = targets_from_views(&facing_right.front, &facing_right.profile)?;
     progress("deforming the generic face (regions, muscles, jaw, eyes)");
     let mut personalized = personalize(generic, &targets, &opts.personalize)?;
     let front_photo = DynamicImage::ImageRgb8(front).into_rgba8();
-    let mut profile_photo = DynamicImage::ImageRgb8(profile).into_rgba8();
-    if encoding.as_ref().is_some_and(|e| e.profile_mirrored) {
-        image::imageops::flip_horizontal_in_place(&mut profile_photo);
-    }
-    let photos = [&front_photo, &profile_photo];
-    let texture = texture(&mut personalized, photos, &points, opts, progress)?;
+    let profile_photo = DynamicImage::ImageRgb8(profile).into_rgba8();
+    let texture = if mirrored {
+        let right = image::imageops::flip_horizontal(&profile_photo);
+        texture(
+            &mut personalized,
+            [&front_photo, &right],
+            &facing_right,
+            opts,
+            progress,
+        )?
+    } else {
+        texture(
+            &mut personalized,
+            [&front_photo, &profile_photo],
+            &points,
+            opts,
+            progress,
+        )?
+    };
     Ok(Built {
         personalized,
         texture,

@@ -89,7 +89,9 @@ mod tests {
         assert_eq!(p.detail, r.to_string());
         assert_eq!(p.extensions["refusal"], "not_one_person");
         assert_eq!(p.extensions["view"], Value::Null);
-        let frontal = Problem::from(&EncodeError::Refused(Refusal::ProfileIsFrontal));
+        let frontal = Problem::from(&EncodeError::Refused(Refusal::ProfileIsFrontal {
+            degrees: 10.0,
+        }));
         assert_eq!(frontal.extensions["view"], "profile");
     }
 

@@ -119,7 +119,7 @@ pub fn encode_and_score(p: &Person, opts: &EncodeOptions) -> Scored {
 
 pub fn score_result(p: &Person, result: Result<Encoding, EncodeError>) -> Scored {
     let (pf, pp) = match &result {
-        Ok(e) => (Some(e.front.clone()), Some(e.profile_in_photo())),
+        Ok(e) => (Some(e.front.clone()), Some(e.profile.clone())),
         Err(_) => (None, None),
     };
     let fe = score(pf.as_ref(), &p.front_truth, View::Front);
