@@ -111,7 +111,7 @@ fn a_tiny_face_is_refused() {
     let bg = photos::background(&front);
     // The whole photo shrunk to a tenth, in the middle of a canvas of its size.
     let map = Affine::similarity([675.0, 675.0], 0.1, 0.0, [0.0, 0.0]);
-    let tiny = photos::jpeg(&photos::warp(&front, map, 1350, 1350, bg), 90);
+    let tiny = photos::jpeg(&photos::warp(&front, map, 1350, 1350, Some(bg)), 90);
     let r = refusal(&tiny, &read(&dir, "010_05.jpg"));
     assert!(
         matches!(

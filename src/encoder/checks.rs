@@ -20,9 +20,11 @@ use super::types::{Encoding, Plausibility, Refusal, ViewCheck, ViewPoints, PLAUS
 
 /// Shape residual (normaliser units), frontal and profile, that still
 /// scores 1, and the one that scores 0; [`PLAUSIBLE`] lies halfway. The
-/// tuning people's encodings reach 0.043 frontally and 0.072 in profile.
-pub const RESIDUAL_OK: [f32; 2] = [0.08, 0.10];
-const RESIDUAL_BAD: [f32; 2] = [0.16, 0.20];
+/// tuning people's encodings reach 0.043 frontally and 0.072 in profile
+/// (the development set's profiles, which have no truth but a residual all
+/// the same, 0.077).
+pub const RESIDUAL_OK: [f32; 2] = [0.08, 0.08];
+const RESIDUAL_BAD: [f32; 2] = [0.16, 0.14];
 /// Face-presence score that scores 1 and the one that scores 0.
 const FACE_OK: f32 = 0.8;
 const FACE_BAD: f32 = 0.3;

@@ -155,7 +155,9 @@ fn encode_learned(
         (f.face_score, f.sharpness),
         (p.detection.score, p.sharpness),
     );
-    enc.checks.skin_tone_difference = (f.skin[0] - p.skin[0]).hypot(f.skin[1] - p.skin[1]);
+    if let (Some(a), Some(b)) = (f.skin, p.skin) {
+        enc.checks.skin_tone_difference = (a[0] - b[0]).hypot(a[1] - b[1]);
+    }
     if p.mirrored {
         enc.profile = enc.profile.mirrored();
     }

@@ -80,7 +80,7 @@ pub struct FrontView {
     pub face_score: f32,
     pub sharpness: f32,
     /// Cheek chromaticity (r, g per cent).
-    pub skin: [f32; 2],
+    pub skin: Option<[f32; 2]>,
     pub detection: FaceDetection,
 }
 

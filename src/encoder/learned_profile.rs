@@ -17,7 +17,7 @@ use super::learned::FaceDetection;
 use super::profile;
 use super::segment::{self, Mask};
 use super::types::{EncodeError, EncodeOptions, Refusal, ViewPoints};
-use super::window::{Window, WorkMap};
+use super::window::{column_median, Window, WorkMap};
 
 /// A profile photo whose head is turned less than this
 /// ([`find_face::yaw_of`]) is refused (London profiles: ≥ 0.73; three-quarter
@@ -37,6 +37,9 @@ const TILT_DEADZONE: f32 = 12.0;
 /// of the six profile-tuning people).
 const WINDOW_SIDE: f32 = 3.07;
 const WINDOW_OFFSET: [f32; 2] = [-0.365, -0.116];
+/// A window reaching past the photo's side by more than this fraction of
+/// its side is a tightly framed head (London studio photos: under 2 %).
+const TIGHT_FRAME: f32 = 0.05;
 /// The silhouette's nose tip must lie within this many box sides of the
 /// detector's nose point.
 const NOSE_GATE: f32 = 0.25;
@@ -48,7 +51,7 @@ pub struct ProfileView {
     pub mirrored: bool,
     pub sharpness: f32,
     /// Cheek chromaticity (r, g per cent) between eye, ear and mouth.
-    pub skin: [f32; 2],
+    pub skin: Option<[f32; 2]>,
     /// The head mask in the window, and the window, for later snapping of
     /// outline points.
     pub fg: Mask,
@@ -76,7 +79,13 @@ pub fn analyse(photo: &RgbImage, opts: &EncodeOptions) -> Result<ProfileView, En
         (Cow::Borrowed(photo), face)
     };
     let win = window(&face, opts);
-    let work = win.work_image(&img);
+    // A tightly framed head (the window reaches well past the photo's left
+    // or right edge): in front of a right-facing profile is background, and
+    // its colour fills the window beside the photo. With the usual margin
+    // the photo's edge is repeated, as a wider shot would go on.
+    let reach = 0.5 * win.side - (win.center[0].min(img.width() as f32 - win.center[0]));
+    let background = (reach > TIGHT_FRAME * win.side).then(|| column_median(&img, img.width() - 1));
+    let work = win.work_image_with(&img, background);
     let bg = segment::background(&work.rgb, 0.95);
     let fg = segment::foreground(&bg);
     let skin = segment::skin(&work.rgb, &fg);

@@ -68,10 +68,12 @@ pub fn sharpness(photo: &RgbImage, face: &FaceDetection) -> f32 {
 
 /// Median chromaticity (r and g of r + g + b, in per cent) of the squares of
 /// half side `r` around `centres`: a skin-tone sample that the light's
-/// brightness leaves unchanged.
-pub fn chroma(photo: &RgbImage, centres: &[[f32; 2]], r: f32) -> [f32; 2] {
+/// brightness leaves unchanged. `None` when most of the pixels are clipped
+/// (over- or under-exposed skin has no reliable ratio).
+pub fn chroma(photo: &RgbImage, centres: &[[f32; 2]], r: f32) -> Option<[f32; 2]> {
     let (w, h) = (photo.width() as i64, photo.height() as i64);
     let (mut cb, mut cr) = (Vec::new(), Vec::new());
+    let mut seen = 0usize;
     for c in centres {
         let x0 = ((c[0] - r) as i64).clamp(0, w - 1);
         let x1 = ((c[0] + r) as i64).clamp(0, w - 1);
@@ -80,6 +82,10 @@ pub fn chroma(photo: &RgbImage, centres: &[[f32; 2]], r: f32) -> [f32; 2] {
         for y in y0..=y1 {
             for x in x0..=x1 {
                 let [r8, g8, b8] = photo.get_pixel(x as u32, y as u32).0;
+                seen += 1;
+                if r8.max(g8).max(b8) >= 250 || r8.min(g8).min(b8) <= 5 {
+                    continue; // clipped: its ratios are not the skin's
+                }
                 let (r, g, b) = (f32::from(r8), f32::from(g8), f32::from(b8));
                 let sum = (r + g + b).max(1.0);
                 cb.push(100.0 * r / sum);
@@ -87,7 +93,10 @@ pub fn chroma(photo: &RgbImage, centres: &[[f32; 2]], r: f32) -> [f32; 2] {
             }
         }
     }
-    [median(&mut cb), median(&mut cr)]
+    if cb.len() * 2 < seen || cb.is_empty() {
+        return None;
+    }
+    Some([median(&mut cb), median(&mut cr)])
 }
 
 fn median(v: &mut [f32]) -> f32 {

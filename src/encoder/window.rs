@@ -3,9 +3,9 @@
 //! every face at the same size, upright and (for profiles) facing right,
 //! whatever the photo's framing. Points found in the window map back into
 //! the photo exactly ([`Window::to_photo`]). Pixels outside the photo repeat
-//! its nearest edge (a plain background colour there cut the studio
-//! profiles' silhouettes where the window passes the photo's edge). It finds
-//! no feature.
+//! its nearest edge, or, when a background colour is given, take it beside
+//! the photo (left and right; above and below, hair and body go on). It
+//! finds no feature.
 
 use image::RgbImage;
 
@@ -66,6 +66,12 @@ impl Window {
     /// The window's pixels, bilinear from the photo (area-averaged first
     /// when the window shrinks the photo by 2 or more).
     pub fn sample(&self, photo: &RgbImage) -> RgbImage {
+        self.sample_with(photo, None)
+    }
+
+    /// [`Window::sample`], with pixels beyond the photo's left and right
+    /// edges (and level with it) set to `background` when it is given.
+    pub fn sample_with(&self, photo: &RgbImage, background: Option<[u8; 3]>) -> RgbImage {
         let shrink = self.scale().floor().max(1.0) as u32;
         let reduced;
         let (src, pre) = if shrink >= 2 {
@@ -75,12 +81,17 @@ impl Window {
             (photo, 1.0)
         };
         let n = self.size;
+        let (w, h) = (photo.width() as f32, photo.height() as f32);
         let mut out = RgbImage::new(n, n);
         for y in 0..n {
             for x in 0..n {
                 let p = self.to_photo([x as f32, y as f32]);
-                let q = [(p[0] + 0.5) / pre - 0.5, (p[1] + 0.5) / pre - 0.5];
-                out.put_pixel(x, y, image::Rgb(bilinear(src, q)));
+                let beside = p[0] < -0.5 || p[0] > w - 0.5;
+                let px = match background {
+                    Some(bg) if beside && (-0.5..=h - 0.5).contains(&p[1]) => bg,
+                    _ => bilinear(src, [(p[0] + 0.5) / pre - 0.5, (p[1] + 0.5) / pre - 0.5]),
+                };
+                out.put_pixel(x, y, image::Rgb(px));
             }
         }
         out
@@ -90,6 +101,26 @@ impl Window {
     pub fn work_image(&self, photo: &RgbImage) -> WorkImage {
         intake::from_rgb8(&self.sample(photo), self.size)
     }
+
+    /// [`Window::work_image`] from [`Window::sample_with`].
+    pub fn work_image_with(&self, photo: &RgbImage, background: Option<[u8; 3]>) -> WorkImage {
+        intake::from_rgb8(&self.sample_with(photo, background), self.size)
+    }
+}
+
+/// Per-channel median of column `x` of the photo.
+pub fn column_median(img: &RgbImage, x: u32) -> [u8; 3] {
+    let mut ch: [Vec<u8>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+    for y in 0..img.height() {
+        let p = img.get_pixel(x.min(img.width() - 1), y).0;
+        for k in 0..3 {
+            ch[k].push(p[k]);
+        }
+    }
+    ch.map(|mut v| {
+        let m = v.len() / 2;
+        *v.select_nth_unstable(m).1
+    })
 }
 
 fn bilinear(img: &RgbImage, p: [f32; 2]) -> [u8; 3] {

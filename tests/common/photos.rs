@@ -57,8 +57,10 @@ pub fn background(img: &RgbImage) -> Rgb<u8> {
 }
 
 /// `src` warped by `map` (source pixel → output pixel) onto a `w` × `h`
-/// canvas of `fill`, bilinear, area-averaged first when shrinking by 2 or more.
-pub fn warp(src: &RgbImage, map: Affine, w: u32, h: u32, fill: Rgb<u8>) -> RgbImage {
+/// canvas, bilinear, area-averaged first when shrinking by 2 or more. Canvas
+/// pixels outside the source take `fill`, or with `None` the source's
+/// nearest edge pixel (the background going on, as a wider shot would show).
+pub fn warp(src: &RgbImage, map: Affine, w: u32, h: u32, fill: Option<Rgb<u8>>) -> RgbImage {
     let scale = (map.0[0] * map.0[3] - map.0[1] * map.0[2]).abs().sqrt();
     let (src, map) = if scale < 0.5 {
         let f = (1.0 / scale).floor() as u32;
@@ -74,17 +76,18 @@ pub fn warp(src: &RgbImage, map: Affine, w: u32, h: u32, fill: Rgb<u8>) -> RgbIm
         (src.clone(), map)
     };
     let inv = map.inverse();
-    let mut out = RgbImage::from_pixel(w, h, fill);
+    let mut out = RgbImage::from_pixel(w, h, fill.unwrap_or(Rgb([0, 0, 0])));
+    let (mw, mh) = ((src.width() - 1) as f32, (src.height() - 1) as f32);
     for y in 0..h {
         for x in 0..w {
             let q = inv.apply([x as f32 + 0.5, y as f32 + 0.5]);
-            let (qx, qy) = (q[0] - 0.5, q[1] - 0.5);
-            if qx < 0.0
-                || qy < 0.0
-                || qx > (src.width() - 1) as f32
-                || qy > (src.height() - 1) as f32
-            {
-                continue;
+            let (mut qx, mut qy) = (q[0] - 0.5, q[1] - 0.5);
+            if qx < 0.0 || qy < 0.0 || qx > mw || qy > mh {
+                if fill.is_some() {
+                    continue;
+                }
+                qx = qx.clamp(0.0, mw);
+                qy = qy.clamp(0.0, mh);
             }
             let (x0, y0) = (qx.floor() as u32, qy.floor() as u32);
             let (x1, y1) = (
