@@ -146,4 +146,16 @@ fn learned_method_on_people_it_was_not_tuned_on() {
     assert!(worst < 0.08, "a person at frontal NME {worst}");
     assert!(r.front() < 0.05, "frontal NME {}", r.front());
     assert!(r.dlib28() < 0.032, "dlib-28 NME {}", r.dlib28());
+    // The thesis method on the same people, for comparison: its constants
+    // were tuned on the 12 of london_frll, and it does not hold here.
+    let mut o = opts(EncodeMethod::Thesis);
+    o.refuse_implausible = false;
+    let t = SetReport::run("thesis/london_frll_dev", &dev, &o);
+    t.print();
+    assert!(
+        r.front() < t.front(),
+        "learned {} vs thesis {}",
+        r.front(),
+        t.front()
+    );
 }
