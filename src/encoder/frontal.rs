@@ -43,6 +43,18 @@ pub struct Frame {
 }
 
 impl Frame {
+    /// The frame of two pupils: `pl` the subject's right (image-left).
+    pub fn from_pupils(pl: [f32; 2], pr: [f32; 2]) -> Frame {
+        let (dx, dy) = (pr[0] - pl[0], pr[1] - pl[1]);
+        let d = (dx * dx + dy * dy).sqrt().max(4.0);
+        Frame {
+            origin: [(pl[0] + pr[0]) / 2.0, (pl[1] + pr[1]) / 2.0],
+            e1: [dx / d, dy / d],
+            e2: [-dy / d, dx / d],
+            d,
+        }
+    }
+
     pub fn img(&self, u: f32, v: f32) -> [f32; 2] {
         [
             self.origin[0] + self.d * (u * self.e1[0] + v * self.e2[0]),
@@ -98,6 +110,23 @@ pub(super) struct Ctx<'a> {
     pub(super) mag: Plane,
     pub(super) fg: &'a Mask,
     pub(super) skin: &'a Mask,
+}
+
+impl<'a> Ctx<'a> {
+    /// The planes the steps read, smoothed for a pupil distance of `d` pixels.
+    fn new(gray: &'a Plane, rgb: &Rgb, fg: &'a Mask, skin: &'a Mask, d: f32) -> Ctx<'a> {
+        let (gx, _, mag) = sobel(gray);
+        let r = (0.01 * d).max(1.0) as usize;
+        Ctx {
+            gray,
+            blur: gray.box_blur(r),
+            lip_chroma: frontal_mouth::lip_chroma(rgb).box_blur(r),
+            gx,
+            mag,
+            fg,
+            skin,
+        }
+    }
 }
 
 /// Arg-min / arg-max over a sampled range.
@@ -280,24 +309,8 @@ pub fn locate(
     let (pl, rl, sl) = eye_template::fit_iris(gray, [l.0 as f32, l.1 as f32], r_iris, 2.2 * r_iris);
     let (pr, rr, sr) = eye_template::fit_iris(gray, [r.0 as f32, r.1 as f32], r_iris, 2.2 * r_iris);
     let eye_conf = ((sl.min(sr) / 25.0) * 0.5 + (pair_score / 60.0).min(0.5)).clamp(0.2, 0.95);
-    let (dx, dy) = (pr[0] - pl[0], pr[1] - pl[1]);
-    let d = (dx * dx + dy * dy).sqrt().max(4.0);
-    let fr = Frame {
-        origin: [(pl[0] + pr[0]) / 2.0, (pl[1] + pr[1]) / 2.0],
-        e1: [dx / d, dy / d],
-        e2: [-dy / d, dx / d],
-        d,
-    };
-    let (gx, _, mag) = sobel(gray);
-    let ctx = Ctx {
-        gray,
-        blur: gray.box_blur((0.01 * d).max(1.0) as usize),
-        lip_chroma: frontal_mouth::lip_chroma(rgb).box_blur((0.01 * d).max(1.0) as usize),
-        gx,
-        mag,
-        fg,
-        skin,
-    };
+    let fr = Frame::from_pupils(pl, pr);
+    let ctx = Ctx::new(gray, rgb, fg, skin, fr.d);
     let mut out = Found::new();
     out.insert(f(3, 6), (pl, eye_conf));
     out.insert(f(3, 5), (pr, eye_conf));
@@ -327,24 +340,8 @@ pub fn head_outline(
     pl: [f32; 2],
     pr: [f32; 2],
 ) -> Found {
-    let (dx, dy) = (pr[0] - pl[0], pr[1] - pl[1]);
-    let d = (dx * dx + dy * dy).sqrt().max(4.0);
-    let fr = Frame {
-        origin: [(pl[0] + pr[0]) / 2.0, (pl[1] + pr[1]) / 2.0],
-        e1: [dx / d, dy / d],
-        e2: [-dy / d, dx / d],
-        d,
-    };
-    let (gx, _, mag) = sobel(gray);
-    let ctx = Ctx {
-        gray,
-        blur: gray.box_blur((0.01 * d).max(1.0) as usize),
-        lip_chroma: frontal_mouth::lip_chroma(rgb).box_blur((0.01 * d).max(1.0) as usize),
-        gx,
-        mag,
-        fg,
-        skin,
-    };
+    let fr = Frame::from_pupils(pl, pr);
+    let ctx = Ctx::new(gray, rgb, fg, skin, fr.d);
     let mut out = Found::new();
     frontal_lower::upper_head(&ctx, &fr, &mut out);
     out

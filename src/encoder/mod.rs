@@ -41,6 +41,7 @@ pub mod learned_front;
 pub mod learned_profile;
 pub mod mesh_fdp;
 mod mesh_fdp_table;
+pub mod numeric;
 pub mod params;
 pub mod profile;
 mod profile_ear;

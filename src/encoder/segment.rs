@@ -8,6 +8,7 @@
 //! Ngan (1999), Cb 77–127, Cr 133–173, restricted to the foreground. No feature
 //! points are located here.
 
+use super::numeric::{median, solve};
 use super::raster::{otsu, Plane, Rgb};
 
 /// A binary mask.
@@ -176,43 +177,6 @@ pub struct Background {
     pub threshold: f32,
     /// How uniform the border is: 95th percentile distance of border pixels to the model.
     pub border_spread: f32,
-}
-
-fn median(v: &mut [f32]) -> f32 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    let m = v.len() / 2;
-    v.select_nth_unstable_by(m, f32::total_cmp);
-    v[m]
-}
-
-/// Solves the n×n system `a x = b` by Gaussian elimination with partial
-/// pivoting; `None` when singular.
-fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
-    let n = b.len();
-    for col in 0..n {
-        let piv = (col..n).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
-        if a[piv][col].abs() < 1e-12 {
-            return None;
-        }
-        a.swap(col, piv);
-        b.swap(col, piv);
-        for row in col + 1..n {
-            let f = a[row][col] / a[col][col];
-            let pivot_row = a[col].clone();
-            for (dst, src) in a[row].iter_mut().zip(&pivot_row).skip(col) {
-                *dst -= f * src;
-            }
-            b[row] -= f * b[col];
-        }
-    }
-    let mut x = vec![0.0; n];
-    for row in (0..n).rev() {
-        let s: f64 = (row + 1..n).map(|k| a[row][k] * x[k]).sum();
-        x[row] = (b[row] - s) / a[row][row];
-    }
-    Some(x)
 }
 
 /// Quadratic-surface terms used by the background model, in unit coordinates.

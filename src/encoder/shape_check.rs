@@ -17,6 +17,7 @@ use mimic_proto::FeatureId;
 use serde::Deserialize;
 
 use super::intake::View;
+use super::numeric::solve;
 
 #[derive(Deserialize)]
 struct ViewModel {
@@ -110,7 +111,7 @@ fn model_point(m: &ShapeModel, k: usize, b: &[f32]) -> [f32; 2] {
 /// Least-squares mode weights for the points `idx`, each clamped to ±3.
 fn mode_weights(m: &ShapeModel, idx: &[usize], aligned: &[[f32; 2]]) -> Vec<f32> {
     let n = m.modes.len();
-    let mut ata = vec![0.0f64; n * n];
+    let mut ata = vec![vec![0.0f64; n]; n];
     let mut atb = vec![0.0f64; n];
     for (j, &k) in idx.iter().enumerate() {
         let d = [aligned[j][0] - m.mean[k][0], aligned[j][1] - m.mean[k][1]];
@@ -119,48 +120,20 @@ fn mode_weights(m: &ShapeModel, idx: &[usize], aligned: &[[f32; 2]]) -> Vec<f32>
             atb[a] += f64::from(ma[0] * d[0] + ma[1] * d[1]);
             for c in 0..n {
                 let mc = m.modes[c][k];
-                ata[a * n + c] += f64::from(ma[0] * mc[0] + ma[1] * mc[1]);
+                ata[a][c] += f64::from(ma[0] * mc[0] + ma[1] * mc[1]);
             }
         }
     }
     // Ridge of one standard deviation's worth: the modes are scaled so a
     // weight of 1 is one standard deviation, so this is a unit prior.
     for a in 0..n {
-        ata[a * n + a] += 1e-2;
+        ata[a][a] += 1e-2;
     }
-    solve(&mut ata, &mut atb, n)
+    solve(ata, atb)
+        .unwrap_or_else(|| vec![0.0; n])
         .into_iter()
         .map(|w| (w as f32).clamp(-3.0, 3.0))
         .collect()
-}
-
-/// Gaussian elimination with partial pivoting (n ≤ a handful).
-fn solve(a: &mut [f64], b: &mut [f64], n: usize) -> Vec<f64> {
-    for col in 0..n {
-        let piv = (col..n)
-            .max_by(|&i, &j| a[i * n + col].abs().total_cmp(&a[j * n + col].abs()))
-            .unwrap_or(col);
-        if a[piv * n + col].abs() < 1e-12 {
-            return vec![0.0; n];
-        }
-        for c in 0..n {
-            a.swap(col * n + c, piv * n + c);
-        }
-        b.swap(col, piv);
-        for r in col + 1..n {
-            let f = a[r * n + col] / a[col * n + col];
-            for c in col..n {
-                a[r * n + c] -= f * a[col * n + c];
-            }
-            b[r] -= f * b[col];
-        }
-    }
-    let mut x = vec![0.0; n];
-    for r in (0..n).rev() {
-        let s: f64 = (r + 1..n).map(|c| a[r * n + c] * x[c]).sum();
-        x[r] = (b[r] - s) / a[r * n + r];
-    }
-    x
 }
 
 /// `src` moved by the least-squares similarity transform that best takes it

@@ -9,6 +9,7 @@
 use image::RgbImage;
 
 use super::learned::FaceDetection;
+use super::numeric::median;
 
 /// Below this the photo is refused as blurred, frontal and profile (set on
 /// the 12 tuning people's photos and blurred copies: studio frontals score
@@ -97,13 +98,4 @@ pub fn chroma(photo: &RgbImage, centres: &[[f32; 2]], r: f32) -> Option<[f32; 2]
         return None;
     }
     Some([median(&mut cb), median(&mut cr)])
-}
-
-fn median(v: &mut [f32]) -> f32 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    let m = v.len() / 2;
-    v.select_nth_unstable_by(m, f32::total_cmp);
-    v[m]
 }
