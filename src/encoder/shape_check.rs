@@ -118,16 +118,15 @@ fn mode_weights(m: &ShapeModel, idx: &[usize], aligned: &[[f32; 2]]) -> Vec<f32>
         for a in 0..n {
             let ma = m.modes[a][k];
             atb[a] += f64::from(ma[0] * d[0] + ma[1] * d[1]);
-            for c in 0..n {
-                let mc = m.modes[c][k];
-                ata[a][c] += f64::from(ma[0] * mc[0] + ma[1] * mc[1]);
+            for (cell, mode) in ata[a].iter_mut().zip(&m.modes) {
+                let mc = mode[k];
+                *cell += f64::from(ma[0] * mc[0] + ma[1] * mc[1]);
             }
         }
     }
-    // Ridge of one standard deviation's worth: the modes are scaled so a
-    // weight of 1 is one standard deviation, so this is a unit prior.
-    for a in 0..n {
-        ata[a][a] += 1e-2;
+    // A small ridge keeps the system solvable when few points are given.
+    for (a, row) in ata.iter_mut().enumerate() {
+        row[a] += 1e-2;
     }
     solve(ata, atb)
         .unwrap_or_else(|| vec![0.0; n])
