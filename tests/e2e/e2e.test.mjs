@@ -177,9 +177,9 @@ test('build: a photo without a face is refused on that photo', async () => {
   await page.setInputFiles('#profile-file', profile);
   await page.waitForSelector('#front-refusal:not([hidden])', { timeout: 60000 })
     .catch(async (e) => { throw new Error(`${e.message}; status: ${await page.textContent('#build-status')}`); });
-  assert.match(await page.textContent('#front-refusal'), /front photo: no head found/);
+  assert.match(await page.textContent('#front-refusal'), /no face found in the front photo/);
   assert.equal(await page.isHidden('#profile-refusal'), true, 'the refusal is shown on the frontal photo only');
-  assert.match(await page.textContent('#build-status'), /point detection failed: front photo: no head found/);
+  assert.match(await page.textContent('#build-status'), /point detection failed: no face found in the front photo/);
   await page.screenshot({ path: join(out, 'build-refused.png'), fullPage: true });
   await page.close();
 });
