@@ -10,8 +10,11 @@
 //! - [`pose`] — applies a face state to a model: muscles, jaw, head, normals.
 //! - [`render`] — CPU rasterizer: wireframe, flat, Gouraud, textured; overlays; encoders.
 //! - [`anim`] — animation states, key-frame files, interpolation, expressions, FAP/ARKit input.
-//! - [`encoder`] — feature points from a frontal and a profile photo; FDP, FAPUs, parameters.
-//! - [`personalize`] — deforms the generic face to a person; texture from the photos.
+//! - [`encoder`] — feature points from a frontal and a profile photo (a learned landmark
+//!   model, or the thesis' image analysis), plausibility checks and refusals; FDP, FAPUs,
+//!   parameters.
+//! - [`personalize`] — the one photo-pair-to-model pipeline (CLI and server); deforms the
+//!   generic face to a person; texture from the photos.
 //! - [`server`] — HTTP model building and WebSocket streaming.
 //! - [`store`] — model storage (on disk by default).
 //! - [`files`] — reading a local input file whole, with a size limit.
