@@ -254,3 +254,59 @@ fn hostile_inputs_never_panic() {
         let _ = parse_fap(c);
     }
 }
+
+#[test]
+fn semaine_chunk_takes_its_frame_times_from_the_millisecond_stamps() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/semaine_chunk.fap"
+    ))
+    .unwrap();
+    let f = parse_fap(&text).unwrap();
+    assert_eq!((f.chunk, f.version.clone(), f.fps), (Some(17), None, 25.0));
+    assert_eq!(f.timing, Timing::Milliseconds);
+    let numbers: Vec<u32> = f.frames.iter().map(|f| f.number).collect();
+    assert_eq!(numbers, [0, 1, 2, 3, 4], "2080 … 2240 ms, 40 ms apart");
+    let times: Vec<f32> = numbers.iter().map(|n| *n as f32 / f.fps).collect();
+    assert_eq!(times, [0.0, 0.04, 0.08, 0.12, 0.16]);
+    assert_eq!(f.frames[2].fap.get(3), 360.0);
+    assert_eq!(f.frames[3].fap.get(19), 1080.0);
+    assert_eq!(f.frames[2].fap.get(48), -1000.0);
+    assert_eq!(f.frames[0].fap.values.len(), 10);
+    assert!(f.warnings.is_empty());
+}
+
+#[test]
+fn semaine_chunk_with_uneven_or_single_stamps_stays_in_milliseconds() {
+    let m = mask(&[3]);
+    let f = parse_fap(&format!("4\n{m}\n500 10\n{m}\n620 20\n")).unwrap();
+    assert_eq!(f.timing, Timing::Milliseconds);
+    assert_eq!(f.frames[1].number, 3, "120 ms later is frame 3 at 25 fps");
+    let one = parse_fap(&format!("4\r\n{m}\r\n1000\t7\r\n")).unwrap();
+    assert_eq!((one.frames.len(), one.frames[0].fap.get(3)), (1, 7.0));
+}
+
+#[test]
+fn damaged_semaine_chunks_name_the_line() {
+    let m = mask(&[3, 4]);
+    let e = parse_fap(&format!("17\n{m}\n0 1 2\n{m}\n40 1\n")).unwrap_err();
+    assert!(
+        matches!(e, FapFileError::ValueCount { line: 5, frame: 2, .. }),
+        "{e}"
+    );
+    let e = parse_fap(&format!("17\n{m}\n0 1 2\n{m}\n10 1 2\n")).unwrap_err();
+    assert!(
+        matches!(e, FapFileError::Order { line: 5, frame: 2, .. }),
+        "{e}"
+    );
+    let e = parse_fap("17\n0 1 2\n").unwrap_err();
+    assert!(matches!(e, FapFileError::NoMask { line: 2, .. }), "{e}");
+    let e = parse_fap(&format!("17\n{m}\nsoon 1 2\n")).unwrap_err();
+    assert!(matches!(e, FapFileError::Number { line: 3, .. }), "{e}");
+    assert!(matches!(parse_fap("17\n"), Err(FapFileError::Empty)));
+    let e = parse_fap("seventeen\n").unwrap_err();
+    assert!(matches!(e, FapFileError::Header { line: 1, .. }), "{e}");
+    for hostile in ["-9\n", "99999999999999999999\n", "17\n17\n"] {
+        let _ = parse_fap(hostile);
+    }
+}

@@ -13,9 +13,15 @@ pub(super) fn read_header(
     file: &mut FapFile,
 ) -> Result<(), FapFileError> {
     let bad = |reason: String| FapFileError::Header { line, reason };
+    if let [(_, only)] = toks {
+        if let Ok(chunk) = only.parse::<i64>() {
+            file.chunk = Some(chunk);
+            return Ok(());
+        }
+    }
     if toks.len() < 4 {
         return Err(bad(format!(
-            "expected `version name fps nframes` or a 68-value mask line, found {} tokens",
+            "expected `version name fps nframes`, a SEMAINE chunk's single integer or a 68-value mask line, found {} tokens",
             toks.len()
         )));
     }
@@ -179,7 +185,8 @@ pub(super) fn rebase(file: &mut FapFile, raws: Vec<Raw>) -> Result<(), FapFileEr
     let fps = f64::from(file.fps);
     let steps_near =
         |step: f64| !steps.is_empty() && steps.iter().all(|s| (s - step).abs() <= 0.25 * step);
-    file.timing = if integral && fps <= 100.0 && steps_near(1000.0 / fps) {
+    file.timing = if file.chunk.is_some() || integral && fps <= 100.0 && steps_near(1000.0 / fps)
+    {
         Timing::Milliseconds
     } else if !integral && steps_near(1.0 / fps) {
         Timing::Seconds

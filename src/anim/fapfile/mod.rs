@@ -3,7 +3,9 @@
 //!
 //! Accepted: `#` comment and blank lines anywhere; an optional header
 //! `version name fps nframes` (the name may contain spaces, so the header has
-//! 4 or more tokens: version first, fps and frame count last); mask lines of
+//! 4 or more tokens: version first, fps and frame count last), or a SEMAINE
+//! chunk's first line holding a single integer (then the value lines always
+//! start with a millisecond time, at 25 fps); mask lines of
 //! 68 or 69 (Greta) 0/1 values; value lines starting with a frame number or a
 //! millisecond timestamp; FAP 1/FAP 2 as 4/6 values (Xface, Greta C++) or one
 //! value (Greta Java, VREng), told apart by the line's token count; a value
@@ -48,6 +50,9 @@ pub struct FapFile {
     pub fps: f32,
     /// Frame count the header declares.
     pub declared_frames: Option<u32>,
+    /// The single integer a SEMAINE chunk's first line holds (kept as read;
+    /// `None` for the other dialects).
+    pub chunk: Option<i64>,
     /// Frames in file order with re-based frame numbers (first = 0).
     pub frames: Vec<FapFileFrame>,
     /// What the first number of each value line was.
@@ -60,7 +65,8 @@ pub struct FapFile {
 pub enum Timing {
     /// Frame numbers (the usual case).
     FrameNumbers,
-    /// Milliseconds (lines about `1000 / fps` apart, fps ≤ 100), converted to frames.
+    /// Milliseconds (lines about `1000 / fps` apart, fps ≤ 100, or any SEMAINE
+    /// chunk), converted to frames.
     Milliseconds,
     /// Seconds (non-integral, about `1 / fps` apart), converted to frames.
     Seconds,
@@ -191,6 +197,7 @@ pub fn parse_fap_with(text: &str, options: FapReadOptions) -> Result<FapFile, Fa
         name: None,
         fps: DEFAULT_FPS,
         declared_frames: None,
+        chunk: None,
         frames: Vec::new(),
         timing: Timing::FrameNumbers,
         warnings: Vec::new(),
