@@ -291,12 +291,26 @@ fn damaged_semaine_chunks_name_the_line() {
     let m = mask(&[3, 4]);
     let e = parse_fap(&format!("17\n{m}\n0 1 2\n{m}\n40 1\n")).unwrap_err();
     assert!(
-        matches!(e, FapFileError::ValueCount { line: 5, frame: 2, .. }),
+        matches!(
+            e,
+            FapFileError::ValueCount {
+                line: 5,
+                frame: 2,
+                ..
+            }
+        ),
         "{e}"
     );
     let e = parse_fap(&format!("17\n{m}\n0 1 2\n{m}\n10 1 2\n")).unwrap_err();
     assert!(
-        matches!(e, FapFileError::Order { line: 5, frame: 2, .. }),
+        matches!(
+            e,
+            FapFileError::Order {
+                line: 5,
+                frame: 2,
+                ..
+            }
+        ),
         "{e}"
     );
     let e = parse_fap("17\n0 1 2\n").unwrap_err();

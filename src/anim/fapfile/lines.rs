@@ -185,7 +185,7 @@ pub(super) fn rebase(file: &mut FapFile, raws: Vec<Raw>) -> Result<(), FapFileEr
     let fps = f64::from(file.fps);
     let steps_near =
         |step: f64| !steps.is_empty() && steps.iter().all(|s| (s - step).abs() <= 0.25 * step);
-    file.timing = if file.chunk.is_some() || integral && fps <= 100.0 && steps_near(1000.0 / fps)
+    file.timing = if file.chunk.is_some() || (integral && fps <= 100.0 && steps_near(1000.0 / fps))
     {
         Timing::Milliseconds
     } else if !integral && steps_near(1.0 / fps) {
