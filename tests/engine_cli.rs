@@ -168,3 +168,27 @@ fn bench_pose_prints_medians() {
 fn tmp(name: &str) -> PathBuf {
     common::cli::tmp("engine-cli", name)
 }
+
+#[test]
+fn play_takes_a_semaine_chunk() {
+    let states = tmp("semaine_states.json");
+    let chunk = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/semaine_chunk.fap");
+    let out = mimic(&[
+        "play",
+        "--anim",
+        chunk,
+        "--dump-states",
+        states.to_str().unwrap(),
+    ]);
+    ok(&out);
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&states).unwrap()).unwrap();
+    assert_eq!(doc["fps"], 25.0);
+    let faps = doc["faps"].as_array().unwrap();
+    assert_eq!(faps.len(), 5, "five frames, 40 ms apart");
+    let open_jaw: Vec<f64> = faps
+        .iter()
+        .map(|f| f["values"]["3"].as_f64().unwrap())
+        .collect();
+    assert_eq!(open_jaw, [120.0, 240.0, 360.0, 240.0, 120.0]);
+}

@@ -176,3 +176,151 @@ fn a_pair_without_a_face_is_refused_with_the_encoders_words_and_exit_code_1() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+fn mimic(args: &[&std::ffi::OsStr]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_mimic"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn ok(out: &std::process::Output) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+}
+
+fn os(s: &str) -> &std::ffi::OsStr {
+    std::ffi::OsStr::new(s)
+}
+
+#[test]
+fn render_pose_and_play_take_a_built_model_with_its_texture() {
+    let dir = temp_dir("build-use");
+    write_inputs(&dir);
+    let person = dir.join("person");
+    ok(&mimic(&[
+        os("build"),
+        os("--texture-size"),
+        os("128"),
+        os("--front"),
+        dir.join("front.png").as_os_str(),
+        os("--profile"),
+        dir.join("profile.png").as_os_str(),
+        os("--features"),
+        dir.join("features.json").as_os_str(),
+        os("--out"),
+        person.as_os_str(),
+    ]));
+    let json = person.join("model.json");
+    let render = |model: &std::ffi::OsStr, out: &str| {
+        let out = dir.join(out);
+        let base = ["render", "--mode", "textured", "--size", "96x96", "--out"];
+        let mut args: Vec<&std::ffi::OsStr> = base.iter().map(|a| os(a)).collect();
+        args.extend([out.as_os_str(), os("--model"), model]);
+        ok(&mimic(&args));
+        image::open(&out).unwrap().to_rgba8()
+    };
+    let built = render(json.as_os_str(), "built.png");
+    let generic = render(os("builtin"), "generic.png");
+    let differing = built
+        .pixels()
+        .zip(generic.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(differing > 500, "only {differing} pixels differ");
+    // The synthetic frontal photo is bluish where the face is; skin is not.
+    let bluish = |img: &image::RgbaImage| -> u32 {
+        img.pixels()
+            .map(|p| u32::from(p[2] > p[0].saturating_add(10) && p[2] > p[1].saturating_add(10)))
+            .sum()
+    };
+    assert!(
+        bluish(&built) > 300 && bluish(&generic) < 30,
+        "the photo texture shows: {} vs {}",
+        bluish(&built),
+        bluish(&generic)
+    );
+    assert_eq!(
+        render(person.as_os_str(), "dir.png"),
+        built,
+        "DIR = DIR/model.json"
+    );
+
+    let posed = dir.join("posed.json");
+    ok(&mimic(&[
+        os("pose"),
+        os("--model"),
+        json.as_os_str(),
+        os("--expression"),
+        os("happiness"),
+        os("--out"),
+        posed.as_os_str(),
+    ]));
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&posed).unwrap()).unwrap();
+    let model: FaceModel = serde_json::from_value(
+        serde_json::from_str::<serde_json::Value>(&std::fs::read_to_string(&json).unwrap())
+            .unwrap()["model"]
+            .clone(),
+    )
+    .unwrap();
+    assert_eq!(
+        doc["vertices"].as_array().unwrap().len(),
+        model.positions.len()
+    );
+
+    let chunk = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/semaine_chunk.fap");
+    let gif = dir.join("chunk.gif");
+    ok(&mimic(&[
+        os("play"),
+        os("--model"),
+        json.as_os_str(),
+        os("--anim"),
+        os(chunk),
+        os("--mode"),
+        os("textured"),
+        os("--size"),
+        os("48x48"),
+        os("--out"),
+        gif.as_os_str(),
+    ]));
+    assert!(std::fs::metadata(&gif).unwrap().len() > 0);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_missing_or_broken_built_model_is_named_in_the_error() {
+    let dir = temp_dir("build-badmodel");
+    let broken = dir.join("model.json");
+    std::fs::write(&broken, "{\"model\": {\"positions\": 3}}").unwrap();
+    let empty = dir.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let missing = dir.join("nobody").join("model.json");
+    let out = dir.join("x.png");
+    for (cmd, model) in [
+        ("render", &missing),
+        ("render", &broken),
+        ("pose", &empty),
+        ("play", &missing),
+    ] {
+        let mut args = vec![os(cmd), os("--model"), model.as_os_str()];
+        args.extend([os("--out"), out.as_os_str()]);
+        if cmd == "play" {
+            args.extend([os("--anim"), broken.as_os_str()]);
+        }
+        let run = mimic(&args);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(!run.status.success(), "{cmd} {model:?}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        let named = if model == &empty {
+            empty.join("model.json")
+        } else {
+            model.clone()
+        };
+        assert!(
+            stderr.contains(&*named.to_string_lossy()),
+            "{cmd}: {stderr}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

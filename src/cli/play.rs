@@ -21,7 +21,8 @@ use std::path::{Path, PathBuf};
 /// Arguments of `mimic play`.
 #[derive(Debug, Args)]
 pub struct PlayArgs {
-    /// Face model: builtin[:lod], waters:DIR or FILE.obj.
+    /// Face model: builtin[:lod], waters:DIR, FILE.obj, or a model built by
+    /// `mimic build` (DIR/model.json or DIR; textured mode uses its texture.png).
     #[arg(long, default_value = "builtin")]
     pub model: String,
     /// The clip: FILE.txt (thesis key frames), FILE.fap (MPEG-4) or FILE.json.
@@ -227,7 +228,10 @@ pub fn run(args: PlayArgs) -> Result<(), CliError> {
     };
     let mut poser = Poser::new(&model);
     let mut renderer = Renderer::new(size.0, size.1);
-    let opts = RenderOptions::with_mode(mode);
+    let mut opts = RenderOptions::with_mode(mode);
+    if mode == RenderMode::Textured {
+        opts.texture = super::render::built_texture(&args.model)?;
+    }
     let mut scratch = PosedFace::default();
     let mut states = Vec::new();
     let mut faps = Vec::new();

@@ -15,7 +15,8 @@ const MAX_MUSCLES_JSON: u64 = 1 << 20;
 
 #[derive(Debug, clap::Args)]
 pub struct PoseArgs {
-    /// Model: builtin[:base|2k|8k], waters:DIR or FILE.obj (with FILE.mimic.json).
+    /// Model: builtin[:base|2k|8k], waters:DIR, FILE.obj (with FILE.mimic.json),
+    /// or a model built by `mimic build` (DIR/model.json or DIR).
     #[arg(long, default_value = "builtin")]
     pub model: String,
     /// Contractions by muscle name, e.g. `L_Zygomatic_Major=1.0,R_Zygomatic_Major=0.8`

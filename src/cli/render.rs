@@ -17,7 +17,9 @@ use std::time::Instant;
 
 #[derive(Debug, clap::Args)]
 pub struct RenderArgs {
-    /// Model: builtin[:base|2k|8k], waters:DIR or FILE.obj (with FILE.mimic.json).
+    /// Model: builtin[:base|2k|8k], waters:DIR, FILE.obj (with FILE.mimic.json),
+    /// or a model built by `mimic build` (DIR/model.json or DIR; the textured
+    /// mode uses its texture.png unless --texture is given).
     #[arg(long, default_value = "builtin")]
     pub model: String,
     /// A named expression of the model (neutral, happiness, surprise, …).
@@ -122,6 +124,8 @@ fn options(
         let tex = crate::render::Texture::load(path)
             .map_err(|e| format!("--texture {}: {e}", path.display()))?;
         opts.texture = Some(Arc::new(tex));
+    } else if args.mode == RenderMode::Textured {
+        opts.texture = built_texture(&args.model)?;
     }
     opts.overlays.muscles = args.muscle_overlay;
     opts.overlays.landmarks = args.landmarks;
@@ -132,6 +136,16 @@ fn options(
         opts.overlays.head = Some((rigid::head_rotation(state.head), rigid::head_pivot(model)));
     }
     Ok(opts)
+}
+
+/// The texture of the built model `spec` names (its `texture.png`), if it has one.
+pub fn built_texture(spec: &str) -> Result<Option<Arc<crate::render::Texture>>, CliError> {
+    let Some(path) = crate::face::source::built_texture(spec) else {
+        return Ok(None);
+    };
+    let tex = crate::render::Texture::load(&path)
+        .map_err(|e| format!("model texture {}: {e}", path.display()))?;
+    Ok(Some(Arc::new(tex)))
 }
 
 pub fn run(args: RenderArgs) -> Result<(), CliError> {
@@ -159,7 +173,7 @@ pub fn run(args: RenderArgs) -> Result<(), CliError> {
 
 #[derive(Debug, clap::Args)]
 pub struct BenchRenderArgs {
-    /// Model: builtin[:base|2k|8k], waters:DIR or FILE.obj.
+    /// Model: builtin[:base|2k|8k], waters:DIR, FILE.obj or a built DIR/model.json.
     #[arg(long, default_value = "builtin")]
     pub model: String,
     /// wireframe | flat | gouraud | textured.

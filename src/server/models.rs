@@ -177,8 +177,8 @@ impl Models {
             return Ok(m);
         }
         let json = self.store.get(&mid, "model.json")?.ok_or_else(not_found)?;
-        let model: FaceModel = serde_json::from_slice(&json)
-            .map_err(|e| ModelLookupError::Damaged(id.to_owned(), e.to_string()))?;
+        let model = crate::face::source::model_from_json(&json)
+            .map_err(|e| ModelLookupError::Damaged(id.to_owned(), e))?;
         let texture = self.store.get(&mid, "texture.png")?;
         let served = Arc::new(
             ServedModel::new(id, model, texture)
