@@ -37,6 +37,7 @@ fn clip() -> FapFile {
         name: Some("bench".into()),
         fps: 25.0,
         declared_frames: Some(108),
+        chunk: None,
         frames,
         timing: Timing::FrameNumbers,
         warnings: Vec::new(),
