@@ -4,6 +4,8 @@
 //! and `model.json` must hold a valid, still animatable model. A pair in which
 //! no face can be found is refused by `mimic build` and `mimic features` with
 //! the encoder's words (the server's 422 detail) and exit code 1.
+//! The built model then loads in `mimic render`, `pose` and `play` (and a bare
+//! `FaceModel` JSON, the server's stored layout, loads the same way).
 
 use image::{Rgba, RgbaImage};
 use mimic::face::generic::{builtin, Lod};
@@ -322,5 +324,21 @@ fn a_missing_or_broken_built_model_is_named_in_the_error() {
             "{cmd}: {stderr}"
         );
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_bare_model_json_as_the_server_stores_it_loads_too() {
+    let dir = temp_dir("build-bare");
+    let g = builtin(Lod::Base);
+    let path = dir.join("model.json");
+    std::fs::write(&path, serde_json::to_string(&g).unwrap()).unwrap();
+    let loaded = mimic::face::source::load_model(path.to_str().unwrap()).unwrap();
+    assert_eq!(loaded.positions, g.positions);
+    assert_eq!(loaded.muscles.len(), g.muscles.len());
+    assert_eq!(
+        mimic::face::source::built_texture(dir.to_str().unwrap()),
+        None
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
