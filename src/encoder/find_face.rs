@@ -31,7 +31,8 @@ fn refused(r: Refusal) -> EncodeError {
     EncodeError::Refused(r)
 }
 
-fn model_error(view: View, e: learned::LearnedError) -> EncodeError {
+/// A failure of the model itself, as the view's no-face error with its cause.
+pub fn model_error(view: View, e: learned::LearnedError) -> EncodeError {
     EncodeError::NoFace {
         view,
         reason: format!("the face model failed: {e}"),

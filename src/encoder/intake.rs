@@ -103,10 +103,7 @@ pub fn decode_oriented(
         .unwrap_or(image::metadata::Orientation::NoTransforms);
     let mut img = image::DynamicImage::from_decoder(decoder).map_err(|e| classify(e, view))?;
     img.apply_orientation(orientation);
-    let rgb8 = img.into_rgb8();
-    let (w, h) = rgb8.dimensions();
-    check_size(view, w, h, max_pixels)?;
-    Ok(rgb8)
+    Ok(img.into_rgb8())
 }
 
 /// Refuses images over `max_pixels` or with a side under [`MIN_SIDE`].

@@ -84,13 +84,6 @@ pub struct FrontView {
     pub detection: FaceDetection,
 }
 
-fn model_error(e: learned::LearnedError) -> EncodeError {
-    EncodeError::NoFace {
-        view: View::Front,
-        reason: format!("the face model failed: {e}"),
-    }
-}
-
 /// Finds the frontal points, or refuses the photo.
 pub fn analyse(photo: &RgbImage, opts: &EncodeOptions) -> Result<FrontView, EncodeError> {
     let face = find_face(photo, View::Front)?;
@@ -169,7 +162,7 @@ fn looks_upside_down(
     }
     let turned = image::imageops::rotate180(photo);
     let best = learned::detect_faces(&turned)
-        .map_err(model_error)?
+        .map_err(|e| find_face::model_error(View::Front, e))?
         .first()
         .map_or(0.0, |f| f.score);
     Ok(best > face.score)
@@ -191,10 +184,11 @@ fn mirror_averaged_mesh(
     photo: &RgbImage,
     face: &FaceDetection,
 ) -> Result<(Vec<[f32; 3]>, f32), EncodeError> {
-    let direct = learned::face_mesh(photo, face).map_err(model_error)?;
+    let direct =
+        learned::face_mesh(photo, face).map_err(|e| find_face::model_error(View::Front, e))?;
     let flipped = image::imageops::flip_horizontal(photo);
     let mirror = learned::face_mesh(&flipped, &find_face::mirrored(face, photo.width()))
-        .map_err(model_error)?;
+        .map_err(|e| find_face::model_error(View::Front, e))?;
     let back = mesh_fdp::unmirror(&mirror.points, photo.width());
     // The models' coordinates put pixel i's centre at i + 0.5; the encoder's
     // points put it at i.
@@ -215,7 +209,6 @@ fn outline_window(pupils: ([f32; 2], [f32; 2]), opts: &EncodeOptions) -> Window 
         center: [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]) + 0.2 * ipd],
         side: 6.43 * ipd,
         angle: 0.0,
-        mirror: false,
         size: (opts.working_size as f32 * 675.0 / 700.0).round().max(64.0) as u32,
     }
 }

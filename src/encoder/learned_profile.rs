@@ -139,7 +139,6 @@ fn window(face: &FaceDetection, opts: &EncodeOptions) -> Window {
         ],
         side: WINDOW_SIDE * side,
         angle,
-        mirror: false,
         size: (opts.working_size as f32 * 675.0 / 700.0).round().max(64.0) as u32,
     }
 }

@@ -35,13 +35,6 @@ pub fn fdp_points(mesh: &[[f32; 3]]) -> BTreeMap<FeatureId, [f32; 2]> {
     out
 }
 
-/// The FDP ids the table gives.
-pub fn table_ids() -> impl Iterator<Item = FeatureId> {
-    FDP_FROM_MESH
-        .iter()
-        .map(|&(group, index, _)| FeatureId::of(group, index))
-}
-
 /// Landmarks found in a horizontally mirrored photo of width `width`, put
 /// back into the original photo: x → width − x, and each landmark swapped
 /// with its mirror partner (the subject's left eye of the mirror image is the

@@ -1,7 +1,7 @@
 //! A square window of a photo resampled into a working image: centre,
-//! side, rotation and an optional mirror, so the image-analysis steps see
-//! every face at the same size, upright and (for profiles) facing right,
-//! whatever the photo's framing. Points found in the window map back into
+//! side and rotation, so the image-analysis steps see
+//! every face at the same size and upright, whatever the photo's framing
+//! (a left-facing profile is mirrored before, by the caller). Points found in the window map back into
 //! the photo exactly ([`Window::to_photo`]). Pixels outside the photo repeat
 //! its nearest edge, or, when a background colour is given, take it beside
 //! the photo (left and right; above and below, hair and body go on). It
@@ -20,8 +20,6 @@ pub struct Window {
     pub side: f32,
     /// Rotation in radians: the window's x axis is the photo's turned by it.
     pub angle: f32,
-    /// The window shows the photo mirrored left–right.
-    pub mirror: bool,
     /// Side in working pixels.
     pub size: u32,
 }
@@ -37,11 +35,8 @@ impl Window {
     pub fn to_photo(&self, p: [f32; 2]) -> [f32; 2] {
         let s = self.scale();
         let half = self.size as f32 / 2.0;
-        let mut u = (p[0] + 0.5 - half) * s;
+        let u = (p[0] + 0.5 - half) * s;
         let v = (p[1] + 0.5 - half) * s;
-        if self.mirror {
-            u = -u;
-        }
         let (c, sn) = (self.angle.cos(), self.angle.sin());
         [
             self.center[0] + c * u - sn * v - 0.5,
@@ -53,11 +48,8 @@ impl Window {
     pub fn to_work(&self, p: [f32; 2]) -> [f32; 2] {
         let (dx, dy) = (p[0] + 0.5 - self.center[0], p[1] + 0.5 - self.center[1]);
         let (c, sn) = (self.angle.cos(), self.angle.sin());
-        let mut u = c * dx + sn * dy;
+        let u = c * dx + sn * dy;
         let v = -sn * dx + c * dy;
-        if self.mirror {
-            u = -u;
-        }
         let s = self.scale();
         let half = self.size as f32 / 2.0;
         [u / s + half - 0.5, v / s + half - 0.5]
@@ -181,21 +173,18 @@ mod tests {
 
     #[test]
     fn points_go_there_and_back() {
-        for mirror in [false, true] {
-            let w = Window {
-                center: [400.0, 300.0],
-                side: 500.0,
-                angle: 0.35,
-                mirror,
-                size: 250,
-            };
-            for p in [[0.0, 0.0], [120.5, 33.0], [249.0, 249.0]] {
-                let q = w.to_work(w.to_photo(p));
-                assert!(
-                    (q[0] - p[0]).abs() < 1e-3 && (q[1] - p[1]).abs() < 1e-3,
-                    "{p:?} {q:?}"
-                );
-            }
+        let w = Window {
+            center: [400.0, 300.0],
+            side: 500.0,
+            angle: 0.35,
+            size: 250,
+        };
+        for p in [[0.0, 0.0], [120.5, 33.0], [249.0, 249.0]] {
+            let q = w.to_work(w.to_photo(p));
+            assert!(
+                (q[0] - p[0]).abs() < 1e-3 && (q[1] - p[1]).abs() < 1e-3,
+                "{p:?} {q:?}"
+            );
         }
     }
 
@@ -211,7 +200,6 @@ mod tests {
             center: [150.0, 100.0],
             side: 200.0,
             angle: -0.5,
-            mirror: true,
             size: 200,
         };
         let img = w.sample(&photo);

@@ -154,15 +154,6 @@ pub fn build(
     build_decoded(generic, front, profile, features, opts, progress)
 }
 
-/// Profile points of the horizontally mirrored photo of width `width`.
-fn mirror_points(points: &BTreeMap<FeatureId, Vec2>, width: u32) -> BTreeMap<FeatureId, Vec2> {
-    let w = width as f32;
-    points
-        .iter()
-        .map(|(id, p)| (*id, Vec2::new(w - p.x, p.y)))
-        .collect()
-}
-
 /// [`build`] on photos already decoded by [`decode_pair`].
 pub fn build_decoded(
     generic: &FaceModel,
@@ -192,13 +183,12 @@ pub fn build_decoded(
     // The model is built from a profile looking image-right: a mirrored
     // profile's points and pixels are mirrored for it.
     let mirrored = encoding.as_ref().is_some_and(|e| e.profile_mirrored);
-    let facing_right = if mirrored {
-        ViewFeatures {
+    let facing_right = match &encoding {
+        Some(e) if mirrored => ViewFeatures {
             front: points.front.clone(),
-            profile: mirror_points(&points.profile, profile.width()),
-        }
-    } else {
-        points.clone()
+            profile: to_vec2(&e.profile_facing_right().points),
+        },
+        _ => points.clone(),
     };
     progress("combining the views into 3D feature points");
     let (targets, view_alignment) = targets_from_views(&facing_right.front, &facing_right.profile)?;
