@@ -17,9 +17,9 @@ fn every_lod_is_valid_and_about_the_promised_size() {
         m.validate().unwrap_or_else(|e| panic!("{lod}: {e}"));
         let n = m.vertex_count();
         let (lo, hi) = match lod {
-            Lod::Base => (400, 700),
-            Lod::Medium => (1600, 2700),
-            Lod::High => (6500, 10_000),
+            Lod::Base => (700, 950),
+            Lod::Medium => (2700, 3700),
+            Lod::High => (11_000, 14_000),
         };
         assert!((lo..=hi).contains(&n), "{lod}: {n} vertices");
         assert_eq!(m.units, "cm");
@@ -77,7 +77,11 @@ fn nasion(m: &FaceModel) -> Vec3 {
         .iter()
         .zip(&m.regions)
         .filter(|(p, r)| {
-            p.x == 0.0 && p.y > tip + 2.0 && p.y < top - 2.0 && **r != Region::UpperEyelid
+            p.x == 0.0
+                && p.z > 0.0
+                && p.y > tip + 2.0
+                && p.y < top - 2.0
+                && **r != Region::UpperEyelid
         })
         .min_by(|a, b| a.0.z.total_cmp(&b.0.z))
         .map(|(p, _)| *p)
@@ -148,11 +152,36 @@ fn proportions_match_adult_norms_within_ten_percent() {
         let width = m
             .positions
             .iter()
-            .filter(|p| (p.y - cheek_y).abs() < 1.0)
+            .filter(|p| (p.y - cheek_y).abs() < 1.0 && p.z > 0.0)
             .map(|p| p.x.abs())
             .fold(0.0, f32::max)
             * 2.0;
         within(&format!("{lod} face zy–zy"), width, FACE_WIDTH_ZY_ZY, t);
+        // The whole head (Farkas: g–op 19.2, eu–eu 14.9, v–gn 22.5 cm,
+        // means of men and women; the model adds a thin hair shell).
+        let (lo, hi) = m.bounds();
+        let brow_y = lm(m, "4.3").y;
+        let glabella = m
+            .positions
+            .iter()
+            .filter(|p| p.x == 0.0 && (p.y - brow_y).abs() < 1.0)
+            .map(|p| p.z)
+            .fold(f32::MIN, f32::max);
+        within(&format!("{lod} head length g–op"), glabella - lo.z, 19.2, t);
+        let breadth = m
+            .positions
+            .iter()
+            .filter(|p| p.y > lm(m, "10.1").y && p.z < 0.0)
+            .map(|p| p.x.abs())
+            .fold(0.0, f32::max)
+            * 2.0;
+        within(&format!("{lod} head breadth eu–eu"), breadth, 14.9, t);
+        within(
+            &format!("{lod} head height v–gn"),
+            hi.y - lm(m, "2.1").y,
+            22.5,
+            t,
+        );
         within(
             &format!("{lod} n–gn / zy–zy"),
             height / width,
@@ -173,8 +202,9 @@ fn triangles_are_neither_degenerate_nor_flipped() {
             let [a, b, c] = tri.map(|v| p[v as usize]);
             let n = (b - a).cross(c - a);
             let longest = (b - a).length().max((c - b).length()).max((a - c).length());
+            // The thinnest are at the ends of the crown's closing ridge (≈ 1.6°).
             assert!(
-                n.length() > 0.03 * longest * longest,
+                n.length() > 0.025 * longest * longest,
                 "{lod}: triangle {t} {tri:?} is degenerate"
             );
             for (u, v) in [(tri[0], tri[1]), (tri[1], tri[2]), (tri[2], tri[0])] {

@@ -24,11 +24,15 @@ pub enum Region {
     Side,
     /// Anything not otherwise labelled.
     Other,
+    /// The skull, the back of the head and the back of the neck of a
+    /// complete head: no feature points; personalisation carries them
+    /// along with the face's edge.
+    Head,
 }
 
 impl Region {
     /// Every region, in a stable order.
-    pub const ALL: [Region; 15] = [
+    pub const ALL: [Region; 16] = [
         Region::UpperLip,
         Region::LowerLip,
         Region::NoseBottom,
@@ -44,5 +48,6 @@ impl Region {
         Region::Jaw,
         Region::Side,
         Region::Other,
+        Region::Head,
     ];
 }

@@ -7,7 +7,8 @@
 //! files and storing models are left to the caller (see [`super::preview`]
 //! and [`super::export`]); upload checks are the server's.
 
-use super::texture::{blended_texture, thesis_texture, Photo, TextureError};
+use super::head_shape::fit_head;
+use super::texture::{blended_texture_in, classify_photos, thesis_texture, Photo, TextureError};
 use super::views::{targets_from_views, ViewAlignment, ViewsError};
 use super::{personalize, PersonalizeError, PersonalizeOptions, PersonalizeWarning, Personalized};
 use crate::encoder::intake::decode_oriented;
@@ -246,10 +247,17 @@ fn texture(
         image: profile,
         points: &points.profile,
     };
+    let regions = classify_photos(fphoto, pphoto);
+    let regions = [&regions[0], &regions[1]];
+    progress("shaping the skull and hair to the photos' outlines");
+    let fit = fit_head(&mut personalized.model, fphoto, pphoto, regions)?;
+    tracing::debug!(?fit, "head fitted to the silhouettes");
     let model = &personalized.model;
     let tex = match opts.texture {
         TextureMethod::Thesis => thesis_texture(model, fphoto, opts.texture_size)?,
-        TextureMethod::Blended => blended_texture(model, fphoto, pphoto, opts.texture_size)?,
+        TextureMethod::Blended => {
+            blended_texture_in(model, fphoto, pphoto, regions, opts.texture_size)?
+        }
     };
     personalized.model.uvs = Some(tex.uvs);
     Ok(tex.image)

@@ -111,7 +111,18 @@ pub fn deform_regions(
             .unwrap_or(FEATURE_STAGES.len() + FILL_STAGES.len() - 1)
     };
     let stage_count = FEATURE_STAGES.len() + FILL_STAGES.len();
-    let vertex_stage: Vec<usize> = model.regions.iter().map(|&r| stage_of(r)).collect();
+    // The head's own parts take no stage: they follow the face's edge.
+    let vertex_stage: Vec<usize> = model
+        .regions
+        .iter()
+        .map(|&r| {
+            if r == Region::Head {
+                NO_STAGE
+            } else {
+                stage_of(r)
+            }
+        })
+        .collect();
 
     // Geodesic distance from each stage's vertices (within the band).
     let mut dists: Vec<Option<Vec<f32>>> = Vec::with_capacity(stage_count);
@@ -164,6 +175,9 @@ pub fn deform_regions(
 
     let mut out = pos.clone();
     for v in 0..n {
+        if vertex_stage[v] == NO_STAGE {
+            continue;
+        }
         let mut sum = Vec3::ZERO;
         let mut wsum = 0.0;
         for s in 0..stage_count {
@@ -183,9 +197,52 @@ pub fn deform_regions(
         };
         out[v] = pos[v] + disp;
     }
+    carry_head(&mut out, pos, &adj, &vertex_stage, &settings);
     RegionDeformation {
         positions: out,
         global,
+    }
+}
+
+/// Stage of the vertices that take part in no stage ([`Region::Head`]).
+const NO_STAGE: usize = usize::MAX;
+
+/// Moves the vertices of no stage (the skull and the back of the head) by a
+/// field that interpolates the final displacements of the face vertices
+/// round them (farthest-point subsampled): smooth across that edge, affine
+/// far from it, and never blended back into the face.
+fn carry_head(
+    out: &mut [Vec3],
+    pos: &[Vec3],
+    adj: &[Vec<u32>],
+    vertex_stage: &[usize],
+    settings: &DeformSettings,
+) {
+    let rim: Vec<u32> = (0..pos.len() as u32)
+        .filter(|&v| {
+            vertex_stage[v as usize] != NO_STAGE
+                && adj[v as usize]
+                    .iter()
+                    .any(|&u| vertex_stage[u as usize] == NO_STAGE)
+        })
+        .collect();
+    if rim.is_empty() {
+        return;
+    }
+    let cons: Vec<Constraint> = farthest_point_sample(&rim, pos, 2 * settings.max_border_samples)
+        .into_iter()
+        .map(|v| Constraint {
+            pos: pos[v as usize],
+            disp: out[v as usize] - pos[v as usize],
+            mask: [true; 3],
+            softness: 0.0,
+        })
+        .collect();
+    let field = VectorRbf::fit(&cons, settings.kernel);
+    for (v, p) in out.iter_mut().enumerate() {
+        if vertex_stage[v] == NO_STAGE {
+            *p = pos[v] + field.eval(pos[v]);
+        }
     }
 }
 

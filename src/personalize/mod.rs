@@ -19,17 +19,20 @@ pub mod build;
 pub mod deform;
 pub mod export;
 pub mod follow;
+pub mod head_shape;
 pub mod mesh;
 pub mod params;
+pub mod photo_regions;
 pub mod preview;
 pub mod pyramid;
 pub mod rbf;
 pub mod symmetry;
 pub mod texture;
+pub mod unwrap;
 pub mod views;
 mod warnings;
 
-use crate::face::{FaceModel, FeatureId};
+use crate::face::{FaceModel, FeatureId, Region};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
@@ -136,10 +139,24 @@ pub fn is_peripheral(id: FeatureId) -> bool {
     }
 }
 
-/// The height used for tolerances: the vertical extent of the neutral mesh.
+/// The height used for tolerances: the vertical extent of the neutral mesh
+/// without the skull and back of a complete head ([`Region::Head`]), so a
+/// head and its face alone are personalised alike.
 pub fn face_height(model: &FaceModel) -> f32 {
-    let (lo, hi) = model.bounds();
-    (hi.y - lo.y).max(1e-6)
+    let (lo, hi) = model
+        .positions
+        .iter()
+        .zip(&model.regions)
+        .filter(|(_, r)| **r != Region::Head)
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), (p, _)| {
+            (lo.min(p.y), hi.max(p.y))
+        });
+    if lo.is_finite() && hi.is_finite() {
+        (hi - lo).max(1e-6)
+    } else {
+        let (lo, hi) = model.bounds();
+        (hi.y - lo.y).max(1e-6)
+    }
 }
 
 /// The x of the model's midline: mean x of midline feature points, else of the bounds.

@@ -31,6 +31,21 @@ impl Plane {
         self.data[y * self.width + x]
     }
 
+    /// Bilinear sample at texel coordinates (texel centres at integers),
+    /// clamped to the edge.
+    pub fn bilinear(&self, x: f32, y: f32) -> [f32; 3] {
+        let (x0, y0) = (x.floor(), y.floor());
+        let (tx, ty) = (x - x0, y - y0);
+        let (xi, yi) = (x0 as isize, y0 as isize);
+        let (a, b) = (self.get(xi, yi), self.get(xi + 1, yi));
+        let (c, d) = (self.get(xi, yi + 1), self.get(xi + 1, yi + 1));
+        [0, 1, 2].map(|k| {
+            let top = a[k] + (b[k] - a[k]) * tx;
+            let bottom = c[k] + (d[k] - c[k]) * tx;
+            top + (bottom - top) * ty
+        })
+    }
+
     fn blur(&self) -> Plane {
         let mut tmp = Plane::new(self.width, self.height);
         for y in 0..self.height {
@@ -183,6 +198,84 @@ pub fn multiresolution_blend(a: &Plane, b: &Plane, mask: &Plane, levels: usize) 
     collapse(&joined)
 }
 
+/// Fills the texels that are not `valid` from the valid ones (push–pull):
+/// a pyramid of validity-weighted means is built up to one texel, then each
+/// level's gaps are filled from the level above, so a hole takes the colours
+/// round it, smoothly, however large it is. Valid texels are kept as they are.
+/// With no valid texel at all the plane is set to mid-grey.
+pub fn fill_from_valid(plane: &mut Plane, valid: &[bool]) {
+    let mut levels: Vec<(Plane, Vec<f32>)> = Vec::new();
+    let weights: Vec<f32> = valid.iter().map(|v| if *v { 1.0 } else { 0.0 }).collect();
+    levels.push((plane.clone(), weights));
+    while levels
+        .last()
+        .is_some_and(|(p, _)| p.width > 1 || p.height > 1)
+    {
+        let (p, w) = levels.last().expect("a level");
+        levels.push(push_level(p, w));
+    }
+    let top = levels.len() - 1;
+    if levels[top].1[0] <= 0.0 {
+        levels[top].0.data[0] = [0.5; 3];
+        levels[top].1[0] = 1.0;
+    }
+    for l in (0..top).rev() {
+        let (upper, rest) = levels.split_at_mut(l + 1);
+        let (cur, w) = &mut upper[l];
+        let parent = &rest[0].0;
+        for y in 0..cur.height {
+            for x in 0..cur.width {
+                let i = y * cur.width + x;
+                let wi = w[i].min(1.0);
+                if wi >= 1.0 {
+                    continue;
+                }
+                let from =
+                    parent.bilinear((x as f32 + 0.5) * 0.5 - 0.5, (y as f32 + 0.5) * 0.5 - 0.5);
+                let c = cur.data[i];
+                cur.data[i] = [0, 1, 2].map(|k| c[k] * wi + from[k] * (1.0 - wi));
+                w[i] = 1.0;
+            }
+        }
+    }
+    let filled = &levels[0].0;
+    for (i, ok) in valid.iter().enumerate() {
+        if !ok {
+            plane.data[i] = filled.data[i];
+        }
+    }
+}
+
+/// One push step: 2×2 blocks, colours averaged by weight, weights summed
+/// (capped at 1).
+fn push_level(p: &Plane, w: &[f32]) -> (Plane, Vec<f32>) {
+    let (nw, nh) = (p.width.div_ceil(2), p.height.div_ceil(2));
+    let mut out = Plane::new(nw, nh);
+    let mut ow = vec![0.0f32; nw * nh];
+    for y in 0..nh {
+        for x in 0..nw {
+            let (mut s, mut k) = ([0.0f32; 3], 0.0f32);
+            for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                let (xx, yy) = (2 * x + dx, 2 * y + dy);
+                if xx < p.width && yy < p.height {
+                    let j = yy * p.width + xx;
+                    let c = p.data[j];
+                    for ch in 0..3 {
+                        s[ch] += c[ch] * w[j];
+                    }
+                    k += w[j];
+                }
+            }
+            let i = y * nw + x;
+            if k > 0.0 {
+                out.data[i] = s.map(|v| v / k);
+            }
+            ow[i] = k.min(1.0);
+        }
+    }
+    (out, ow)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -196,6 +289,38 @@ mod tests {
             }
         }
         p
+    }
+
+    #[test]
+    fn holes_take_the_colours_round_them_and_valid_texels_stay() {
+        let (w, h) = (64, 48);
+        let mut p = Plane::new(w, h);
+        let mut valid = vec![false; w * h];
+        for y in 0..h {
+            for x in 0..w {
+                // Valid: a red left band and a blue right band; a hole between.
+                if x < 16 {
+                    p.data[y * w + x] = [1.0, 0.0, 0.0];
+                    valid[y * w + x] = true;
+                } else if x >= 48 {
+                    p.data[y * w + x] = [0.0, 0.0, 1.0];
+                    valid[y * w + x] = true;
+                }
+            }
+        }
+        fill_from_valid(&mut p, &valid);
+        assert_eq!(p.get(3, 5), [1.0, 0.0, 0.0]);
+        assert_eq!(p.get(60, 5), [0.0, 0.0, 1.0]);
+        let near_red = p.get(17, 20);
+        let near_blue = p.get(46, 20);
+        assert!(near_red[0] > 0.6 && near_red[2] < 0.4, "{near_red:?}");
+        assert!(near_blue[2] > 0.6 && near_blue[0] < 0.4, "{near_blue:?}");
+        for c in p.data.iter().flatten() {
+            assert!((0.0..=1.0).contains(c));
+        }
+        let mut none = Plane::new(4, 4);
+        fill_from_valid(&mut none, &[false; 16]);
+        assert_eq!(none.get(2, 2), [0.5; 3]);
     }
 
     #[test]

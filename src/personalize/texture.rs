@@ -10,14 +10,18 @@
 //!   warped onto the frontal one through the personalised mesh: each texel is
 //!   a point of the surface, projected orthographically onto both photo
 //!   planes, so the two photos' feature lines meet wherever the mesh's feature
-//!   vertices do. Texture coordinates are a cylindrical unwrap about the
-//!   vertical axis (angle, height), so the sides get as many texels as the front.
+//!   vertices do. Texture coordinates come from [`super::unwrap`]: polar for
+//!   a complete head, cylindrical for a mask. Background and clothing are
+//!   kept out ([`super::photo_regions`]); what no photo shows is filled from
+//!   what it does.
 //!
 //! Photo ↔ model maps are least-squares affine fits of the model's feature
 //! vertices to the photos' feature points (pixels, origin top-left). This
 //! module does not find feature points (see `encoder`).
 
-use super::pyramid::{multiresolution_blend, Plane};
+use super::photo_regions::PhotoRegions;
+use super::pyramid::{fill_from_valid, multiresolution_blend, Plane};
+use super::unwrap::texture_uvs;
 use crate::face::{FaceModel, FeatureId};
 use glam::{Vec2, Vec3};
 use image::RgbaImage;
@@ -209,37 +213,7 @@ pub fn thesis_texture(
     })
 }
 
-/// The cylindrical unwrap used by [`blended_texture`]: per vertex (angle about
-/// the vertical axis through the midline at the back of the mesh, height),
-/// normalised to [0.02, 0.98]; also returns the angle range.
-pub fn cylindrical_uvs(model: &FaceModel) -> (Vec<Vec2>, f32, f32) {
-    let (lo, hi) = model.bounds();
-    let cx = super::midline_x(model);
-    let cz = lo.z;
-    let theta: Vec<f32> = model
-        .positions
-        .iter()
-        .map(|p| (p.x - cx).atan2((p.z - cz).max(1e-6)))
-        .collect();
-    let (tmin, tmax) = theta
-        .iter()
-        .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &t| {
-            (a.min(t), b.max(t))
-        });
-    let (tr, yr) = ((tmax - tmin).max(1e-6), (hi.y - lo.y).max(1e-6));
-    let uvs = model
-        .positions
-        .iter()
-        .zip(&theta)
-        .map(|(p, t)| {
-            Vec2::new(
-                0.02 + 0.96 * (t - tmin) / tr,
-                0.02 + 0.96 * (p.y - lo.y) / yr,
-            )
-        })
-        .collect();
-    (uvs, tmin, tmax)
-}
+pub use super::unwrap::cylindrical_uvs;
 
 /// Rasterises the mesh into UV space: the surface point under each texel
 /// (`None` where no triangle covers it).
@@ -270,101 +244,85 @@ fn surface_points(model: &FaceModel, uvs: &[Vec2], n: usize) -> Vec<Option<Vec3>
     out
 }
 
-/// Fills texels outside the mesh from their covered neighbours (a few rings),
-/// the rest with the mean colour, so pyramids do not pull in black.
-fn fill_holes(plane: &mut Plane, covered: &mut [bool]) {
-    let (w, h) = (plane.width, plane.height);
-    for _ in 0..12 {
-        let snapshot = covered.to_vec();
-        let src = plane.data.clone();
-        for y in 0..h {
-            for x in 0..w {
-                if snapshot[y * w + x] {
-                    continue;
-                }
-                let (mut s, mut k) = ([0.0f32; 3], 0.0);
-                for (dx, dy) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)] {
-                    let (nx, ny) = (x as i64 + dx, y as i64 + dy);
-                    if nx < 0 || ny < 0 || nx >= w as i64 || ny >= h as i64 {
-                        continue;
-                    }
-                    let j = ny as usize * w + nx as usize;
-                    if snapshot[j] {
-                        for c in 0..3 {
-                            s[c] += src[j][c];
-                        }
-                        k += 1.0;
-                    }
-                }
-                if k > 0.0 {
-                    plane.data[y * w + x] = s.map(|v| v / k);
-                    covered[y * w + x] = true;
-                }
-            }
-        }
-    }
-    let cov: Vec<&[f32; 3]> = plane
-        .data
-        .iter()
-        .zip(covered.iter())
-        .filter(|(_, c)| **c)
-        .map(|(p, _)| p)
-        .collect();
-    let mean = if cov.is_empty() {
-        [0.5; 3]
-    } else {
-        let mut s = [0.0; 3];
-        for p in &cov {
-            for c in 0..3 {
-                s[c] += p[c];
-            }
-        }
-        s.map(|v| v / cov.len() as f32)
-    };
-    for (p, c) in plane.data.iter_mut().zip(covered.iter()) {
-        if !*c {
-            *p = mean;
-        }
-    }
+/// The chin's height in a photo's pixels (origin top-left), from its
+/// feature points: FDP 2.1, else the lowest point.
+fn chin_y(points: &BTreeMap<FeatureId, Vec2>) -> f32 {
+    points
+        .get(&FeatureId::of(2, 1))
+        .map(|p| p.y)
+        .unwrap_or_else(|| points.values().map(|p| p.y).fold(0.0, f32::max))
 }
 
-/// The two-photo texture (§6.1.1): frontal centre, profile sides, joined with
-/// the multiresolution spline. The seam is at the angle of the outer eye
-/// corners (the thesis: the profile serves "the part that is to the left of
-/// the eyes and mouth").
+/// The two-photo texture (§6.1.1): frontal centre, profile sides (and, on
+/// a complete head, the back and the crown), joined with the multiresolution
+/// spline. The seam is at the angle of the outer eye corners (the thesis:
+/// the profile serves "the part that is to the left of the eyes and mouth").
+/// Only the person reaches the texture: texels whose photo pixel is
+/// background or clothing ([`PhotoRegions`]), and texels no photo covers,
+/// are filled from the texels round them (push–pull), so the hair's colour
+/// spreads over the skull and the skin's over the neck.
 pub fn blended_texture(
     model: &FaceModel,
     front: Photo,
     profile: Photo,
     size: u32,
 ) -> Result<FaceTexture, TextureError> {
+    let regions = classify_photos(front, profile);
+    blended_texture_in(model, front, profile, [&regions[0], &regions[1]], size)
+}
+
+/// What each photo shows (frontal, then profile facing image-right).
+pub fn classify_photos(front: Photo, profile: Photo) -> [PhotoRegions; 2] {
+    [
+        PhotoRegions::classify(front.image, chin_y(front.points), 0.6),
+        PhotoRegions::classify(profile.image, chin_y(profile.points), 0.95),
+    ]
+}
+
+/// [`blended_texture`] with the photos already classified.
+pub fn blended_texture_in(
+    model: &FaceModel,
+    front: Photo,
+    profile: Photo,
+    [front_regions, profile_regions]: [&PhotoRegions; 2],
+    size: u32,
+) -> Result<FaceTexture, TextureError> {
     let n = check_size(size)?;
     let fmap = fit_view(model, front.points, |p| Vec2::new(p.x, p.y), "frontal")?;
     let pmap = fit_view(model, profile.points, |p| Vec2::new(p.z, p.y), "profile")?;
-    let (uvs, tmin, tmax) = cylindrical_uvs(model);
+    let (uvs, unwrap) = texture_uvs(model);
     let cx = super::midline_x(model);
     let cz = model.bounds().0.z;
     let seam = [FeatureId::of(3, 7), FeatureId::of(3, 8)]
         .iter()
         .filter_map(|id| model.landmark(*id))
-        .map(|p| (p.x - cx).abs().atan2((p.z - cz).max(1e-6)))
+        .map(|p| unwrap.azimuth(p, cx, cz).abs())
         .fold(None, |m: Option<f32>, t| Some(m.map_or(t, |m| m.max(t))))
         .unwrap_or(0.6);
     let points = surface_points(model, &uvs, n);
-    let mut covered: Vec<bool> = points.iter().map(Option::is_some).collect();
-    let mut covered_p = covered.clone();
+    let mut valid_f = vec![false; n * n];
+    let mut valid_p = vec![false; n * n];
     let (mut fp, mut pp, mut mask) = (Plane::new(n, n), Plane::new(n, n), Plane::new(n, n));
     for (i, p) in points.iter().enumerate() {
-        let u = ((i % n) as f32 + 0.5) / n as f32;
-        let theta = tmin + (u - 0.02) / 0.96 * (tmax - tmin);
-        mask.data[i] = [if theta.abs() <= seam { 1.0 } else { 0.0 }; 3];
-        if let Some(p) = p {
-            fp.data[i] = sample(front.image, fmap.apply(Vec2::new(p.x, p.y)));
-            pp.data[i] = sample(profile.image, pmap.apply(Vec2::new(p.z, p.y)));
+        let Some(p) = p else { continue };
+        mask.data[i] = [if unwrap.azimuth(*p, cx, cz).abs() <= seam {
+            1.0
+        } else {
+            0.0
+        }; 3];
+        let fpx = fmap.apply(Vec2::new(p.x, p.y));
+        if front_regions.at(fpx).is_person() {
+            fp.data[i] = sample(front.image, fpx);
+            valid_f[i] = true;
+        }
+        let ppx = pmap.apply(Vec2::new(p.z, p.y));
+        if profile_regions.at(ppx).is_person() {
+            pp.data[i] = sample(profile.image, ppx);
+            valid_p[i] = true;
         }
     }
-    fill_holes(&mut fp, &mut covered);
-    fill_holes(&mut pp, &mut covered_p);
+    fill_from_valid(&mut fp, &valid_f);
+    fill_from_valid(&mut pp, &valid_p);
     let blended = multiresolution_blend(&fp, &pp, &mask, 7);
     Ok(FaceTexture {
         image: to_image(&blended),

@@ -18,15 +18,17 @@ use super::curve::lerp;
 use super::shape::{self, CH_X, EN_X, EX_X, PUPIL_X};
 use glam::Vec3;
 
-/// A key column: a fixed x on the face front, or a fraction of the way (in the
-/// shell's lateral parameter) from the outer eye corner column to the ear.
+/// A key column: a fixed x on the face front, a fraction of the way (in the
+/// shell's lateral parameter) from the outer eye corner column to the ear, or
+/// a fraction of the way from the ear round the back to the posterior midline.
 #[derive(Clone, Copy)]
 enum KeyCol {
     X(f32),
     Side(f32),
+    Back(f32),
 }
 
-const KEY_COLS: [KeyCol; 12] = [
+const KEY_COLS: [KeyCol; 16] = [
     KeyCol::X(0.0),
     KeyCol::X(0.55),
     KeyCol::X(1.0),
@@ -39,6 +41,10 @@ const KEY_COLS: [KeyCol; 12] = [
     KeyCol::Side(0.58),
     KeyCol::Side(0.82),
     KeyCol::Side(1.0),
+    KeyCol::Back(0.12),
+    KeyCol::Back(0.4),
+    KeyCol::Back(0.7),
+    KeyCol::Back(1.0),
 ];
 
 /// Key column indices used by labels and landmarks.
@@ -54,6 +60,8 @@ pub(crate) mod col {
     pub const SIDE2: usize = 9;
     pub const SIDE3: usize = 10;
     pub const EAR: usize = 11;
+    /// The posterior midline, shared by the halves like the front one.
+    pub const BACK_MID: usize = 15;
 }
 
 /// Key row indices, bottom to top.
@@ -82,8 +90,13 @@ pub(crate) mod row {
     pub const FOREHEAD: usize = 21;
     pub const HAIRLINE: usize = 22;
     pub const TOP: usize = 23;
-    pub const COUNT: usize = 24;
+    /// Two rings of the crown (24, 25) lie between the top row and the
+    /// ridge (26, the last) that closes the head, shared by the halves.
+    pub const COUNT: usize = 27;
 }
+
+/// How far (0 top row … 1 the closing ridge) each crown ring climbs.
+const CROWN_T: [f32; 4] = [0.0, 0.4, 0.75, 1.0];
 
 /// Height of face key row `r` at abscissa `x`; `upper` picks the upper side of
 /// a slit row.
@@ -181,6 +194,9 @@ impl HalfMesh {
 /// Position and lateral parameter of the grid node at fractional key row `ri`
 /// and key column `cj`.
 fn node_point(ri: f32, cj: f32, upper: bool) -> (Vec3, f32) {
+    if cj > col::EAR as f32 {
+        return back_node(ri, cj);
+    }
     if ri < row::JAW as f32 {
         let (jaw, a) = node_point(row::JAW as f32, cj, false);
         if ri >= row::THROAT as f32 {
@@ -209,7 +225,7 @@ fn node_point(ri: f32, cj: f32, upper: bool) -> (Vec3, f32) {
     let s = cj - c0 as f32;
     let key_x = |c: usize| match KEY_COLS[c] {
         KeyCol::X(x) => x,
-        KeyCol::Side(_) => EX_X,
+        KeyCol::Side(_) | KeyCol::Back(_) => EX_X,
     };
     if cj <= col::EX as f32 {
         let x = if s == 0.0 {
@@ -223,7 +239,7 @@ fn node_point(ri: f32, cj: f32, upper: bool) -> (Vec3, f32) {
     }
     let frac = |c: usize| match KEY_COLS[c] {
         KeyCol::Side(f) => f,
-        KeyCol::X(_) => 0.0,
+        KeyCol::X(_) | KeyCol::Back(_) => 0.0,
     };
     let f = if s == 0.0 {
         frac(c0)
@@ -241,6 +257,80 @@ fn node_point(ri: f32, cj: f32, upper: bool) -> (Vec3, f32) {
     (shape::face_point(a, y), a)
 }
 
+/// Interpolates a per-key-column value at fractional column `cj`.
+fn key_fraction(cj: f32, of: impl Fn(KeyCol) -> f32) -> f32 {
+    let c0 = (cj.floor() as usize).min(KEY_COLS.len() - 1);
+    let s = cj - c0 as f32;
+    if s == 0.0 {
+        return of(KEY_COLS[c0]);
+    }
+    lerp(of(KEY_COLS[c0]), of(KEY_COLS[c0 + 1]), s)
+}
+
+/// A node behind the ear: the row's ear-edge point carried round the back.
+fn back_node(ri: f32, cj: f32) -> (Vec3, f32) {
+    let (edge, _) = node_point(ri, col::EAR as f32, false);
+    let f = key_fraction(cj, |c| match c {
+        KeyCol::Back(f) => f,
+        _ => 0.0,
+    });
+    (shape::back_point(edge, f), 1.0 + f)
+}
+
+/// Where each column of the top ring ends on the crown's ridge: the ring's
+/// arc length from the front midline, as a share of the half ring's.
+struct RidgeTable {
+    /// (fractional key column, share of the arc length), by column.
+    share: Vec<(f32, f32)>,
+}
+
+impl RidgeTable {
+    fn new() -> RidgeTable {
+        let steps = col::BACK_MID * 16;
+        let mut share = Vec::with_capacity(steps + 1);
+        let mut last = node_point(row::TOP as f32, 0.0, false).0;
+        let mut length = 0.0;
+        for s in 0..=steps {
+            let cj = s as f32 / 16.0;
+            let p = node_point(row::TOP as f32, cj, false).0;
+            length += p.distance(last);
+            last = p;
+            share.push((cj, length));
+        }
+        let total = length.max(1e-6);
+        for e in &mut share {
+            e.1 /= total;
+        }
+        RidgeTable { share }
+    }
+
+    /// The ridge depth of fractional column `cj`.
+    fn ridge_z(&self, cj: f32) -> f32 {
+        let i = self
+            .share
+            .partition_point(|e| e.0 < cj)
+            .min(self.share.len() - 1);
+        let s = if i == 0 {
+            0.0
+        } else {
+            let (a, b) = (self.share[i - 1], self.share[i]);
+            lerp(a.1, b.1, (cj - a.0) / (b.0 - a.0).max(1e-6))
+        };
+        shape::VERTEX.z + shape::RIDGE_HALF * (1.0 - 2.0 * s)
+    }
+}
+
+/// A node of the crown: the top row's point carried up to the ridge.
+fn crown_node(ri: f32, cj: f32, ridge: &RidgeTable) -> (Vec3, f32) {
+    let (p0, a) = node_point(row::TOP as f32, cj, false);
+    let (below, _) = node_point(row::TOP as f32 - 0.25, cj, false);
+    let up = (p0 - below).normalize_or(Vec3::Y);
+    let r = ri - row::TOP as f32;
+    let r0 = (r.floor() as usize).min(CROWN_T.len() - 2);
+    let t = lerp(CROWN_T[r0], CROWN_T[r0 + 1], r - r0 as f32);
+    (shape::crown_point(p0, up, ridge.ridge_z(cj), t), a)
+}
+
 #[derive(Default)]
 struct Builder {
     positions: Vec<Vec3>,
@@ -249,6 +339,7 @@ struct Builder {
 }
 
 impl Builder {
+    /// Adds a vertex; `mid` puts it on the midline the halves share.
     fn push(&mut self, p: Vec3, vi: VertexInfo, mid: bool) -> u32 {
         self.positions
             .push(if mid { Vec3::new(0.0, p.y, p.z) } else { p });
@@ -263,6 +354,7 @@ pub(crate) fn build_half(k: usize) -> HalfMesh {
     let rows = (row::COUNT - 1) * k + 1;
     let cols = (KEY_COLS.len() - 1) * k + 1;
     let mut bld = Builder::default();
+    let ridge = RidgeTable::new();
     let mut node = vec![0u32; rows * cols];
     let mut node_upper = vec![0u32; rows * cols];
     for i in 0..rows {
@@ -271,7 +363,11 @@ pub(crate) fn build_half(k: usize) -> HalfMesh {
             let cj = j as f32 / k as f32;
             let key_row = (i % k == 0).then_some(i / k);
             let slit = key_row.is_some_and(|r| r >= row::JAW && is_slit(r, cj));
-            let (p, a) = node_point(ri, cj, false);
+            let (p, a) = if ri > row::TOP as f32 {
+                crown_node(ri, cj, &ridge)
+            } else {
+                node_point(ri, cj, false)
+            };
             let vi = VertexInfo {
                 row: ri,
                 col: cj,
@@ -279,7 +375,8 @@ pub(crate) fn build_half(k: usize) -> HalfMesh {
                 kind: VertexKind::Skin,
                 lateral: a,
             };
-            let id = bld.push(p, vi, j == 0);
+            let on_midline = j == 0 || j == col::BACK_MID * k || i == rows - 1;
+            let id = bld.push(p, vi, on_midline);
             node[i * cols + j] = id;
             node_upper[i * cols + j] = if slit {
                 let (pu, au) = node_point(ri, cj, true);

@@ -122,6 +122,10 @@ pub(crate) fn region(v: &VertexInfo, x: f32) -> Region {
         VertexKind::MouthBack => return Region::UpperLip,
         VertexKind::Skin => {}
     }
+    // The back of the head and neck and the crown.
+    if c > cf(EAR) + 0.5 || r > rf(TOP) + 0.5 {
+        return Region::Head;
+    }
     if r < rf(THROAT) + 0.5 {
         return Region::Throat;
     }
@@ -206,6 +210,6 @@ pub(crate) fn jaw_weight(v: &VertexInfo, x: f32) -> f32 {
     let inner = if lower_side { below } else { 0.0 };
     let c = smoothstep(CH_X - 0.6, CH_X, x);
     let w = inner + (lateral - inner) * c;
-    // Near the ear (the condyle) the skin hardly moves.
-    w * (1.0 - 0.85 * smoothstep(0.55, 1.0, v.lateral))
+    // Near the ear (the condyle) the skin hardly moves, behind it not at all.
+    w * (1.0 - 0.85 * smoothstep(0.55, 1.0, v.lateral)) * (1.0 - smoothstep(1.0, 1.3, v.lateral))
 }

@@ -1,5 +1,6 @@
-//! Mimic's own built-in generic face (never Waters' data): a mask from the
-//! throat to the top of the forehead and from ear to ear, with eye openings,
+//! Mimic's own built-in generic face (never Waters' data): a complete head —
+//! face, ears, skull with a thin hair shell, back of the head and neck down
+//! to the base of the neck — with eye openings,
 //! a mouth whose lips part when the jaw opens, two eyeballs behind the lids,
 //! and the 18 linear muscles of thesis §3.3.1 in Waters' order and names.
 //!
@@ -27,12 +28,13 @@ use std::str::FromStr;
 /// Level of detail of the built-in face.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum Lod {
-    /// About 500 vertices (Waters' model has 478).
+    /// About 850 vertices (the face alone, as in Waters' model's 478, is
+    /// about 500 of them).
     #[default]
     Base,
-    /// About 2 000 vertices.
+    /// About 3 200 vertices.
     Medium,
-    /// About 8 000 vertices.
+    /// About 12 500 vertices.
     High,
 }
 

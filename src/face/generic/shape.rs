@@ -369,6 +369,82 @@ pub(crate) fn under_chin(jaw: Vec3, a: f32, w: f32) -> Vec3 {
     jaw * (u * u) + ctrl * (2.0 * u * w) + neck * (w * w)
 }
 
+/// The top of the head (vertex) with a thin hair shell: head height
+/// vertex–menton ≈ 23 cm (Farkas), menton at y = −10.8. The crown closes
+/// on a short front-to-back ridge through it, where the halves meet.
+pub(crate) const VERTEX: Vec3 = Vec3::new(0.0, 12.1, -1.0);
+/// Half the length of the crown's closing ridge.
+pub(crate) const RIDGE_HALF: f32 = 5.8;
+
+/// Depth of the back of the head on the midline (opisthocranion ≈ 19.7 cm
+/// behind the glabella, the nape and the back of the neck below it).
+fn back_mid_z(y: f32) -> f32 {
+    monotone(
+        &[
+            (-14.5, -5.0),
+            (-12.0, -5.0),
+            (-9.0, -5.6),
+            (-6.0, -7.1),
+            (-4.0, -8.4),
+            (-2.0, -9.3),
+            (0.0, -9.7),
+            (2.0, -9.8),
+            (4.0, -9.5),
+            (6.0, -8.7),
+            (7.5, -7.9),
+        ],
+        y,
+    )
+}
+
+/// Outward (x) relief of the ear on the side of the head at height `y` and
+/// depth `z`: a raised oval from brow level to the nose base, just behind
+/// the tragion (the mask's edge, which it leaves untouched).
+fn ear_relief(y: f32, z: f32) -> f32 {
+    1.1 * bump2(z, y, -1.0, -1.4, 1.5, 2.9).powf(0.6)
+}
+
+/// A point of the back of the head or neck: from `edge` (the mask's edge
+/// point of the same row, in the ear plane) round to the posterior midline
+/// at the same height; `f` ∈ [0, 1] is the fraction of the way (1 = the
+/// midline). The skull is widest a little behind the ears (euryon).
+pub(crate) fn back_point(edge: Vec3, f: f32) -> Vec3 {
+    let th = f.clamp(0.0, 1.0) * FRAC_PI_2;
+    let y = edge.y;
+    let e = 2.0 / lerp(2.0, 2.3, smoothstep(-9.0, -4.0, y));
+    let euryon = 1.0 + 0.1 * (2.0 * th).sin() * smoothstep(-4.0, 1.0, y);
+    let x = edge.x * th.cos().max(0.0).powf(e) * euryon;
+    let z = edge.z + (back_mid_z(y) - edge.z) * th.sin().max(0.0).powf(e);
+    let ear = if f < 0.5 { ear_relief(y, z) } else { 0.0 };
+    Vec3::new(if f >= 1.0 { 0.0 } else { x + ear }, y, z)
+}
+
+/// A point of the crown between `p0` (on the head's top ring, where the
+/// surface runs in direction `up`) at `t` = 0 and the ridge point at depth
+/// `ridge_z` at `t` = 1: a quadratic Bézier in the vertical plane through
+/// both, tangent to the surface below at `p0` and level at the ridge (so
+/// the halves meet there smoothly).
+pub(crate) fn crown_point(p0: Vec3, up: Vec3, ridge_z: f32, t: f32) -> Vec3 {
+    // The ridge follows the sagittal curve of the skull, lower at its ends.
+    let along = (ridge_z - VERTEX.z) / RIDGE_HALF;
+    let end = Vec3::new(0.0, VERTEX.y - 0.8 * along * along, ridge_z);
+    let axis = Vec3::new(0.0, p0.y, ridge_z);
+    let h = p0 - axis;
+    let radius = h.length().max(1e-4);
+    let hn = h / radius;
+    let rise = end.y - p0.y;
+    let s = if up.y > 0.05 {
+        rise / up.y
+    } else {
+        rise * 20.0
+    };
+    let reach = (up * s).dot(hn);
+    let r = (radius + reach).clamp(0.45 * radius, radius);
+    let ctrl = axis + hn * r + Vec3::Y * rise;
+    let u = 1.0 - t;
+    p0 * (u * u) + ctrl * (2.0 * u * t) + end * (t * t)
+}
+
 /// Height of the throat row.
 pub(crate) const fn throat_y() -> f32 {
     THROAT_Y
