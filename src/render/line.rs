@@ -2,10 +2,12 @@
 //! pixels per step across the line, weighted by distance) with optional depth
 //! testing against the frame's depth buffer, and filled anti-aliased discs.
 //!
-//! Why not tiny-skia here: it has no depth buffer (hidden lines need one), its
-//! paths allocate, and stroking the ~1,400 edges of a face costs 16–18× a
-//! Bresenham pass (render-anchors RESULTS.md §3). Wu's algorithm gives the
-//! same one-pixel anti-aliased look for a small fraction of that.
+//! Why not tiny-skia here (it was a dependency and was removed unused): it has
+//! no depth buffer (hidden lines need one), its paths allocate, stroking the
+//! ~1,400 edges of a face costs 16–18× a Bresenham pass (render-anchors
+//! RESULTS.md §3), and it draws no text, so the overlay labels would need our
+//! own glyphs ([`super::font`]) anyway. Wu's algorithm gives the same
+//! one-pixel anti-aliased look for a small fraction of that.
 
 use super::raster::floor_fast;
 
