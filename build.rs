@@ -1,12 +1,12 @@
-//! Embeds every file under `clients/web/` into the binary (see
-//! `src/server/assets.rs`), so `cargo run -- serve` serves the browser client
-//! with no extra step. Files are listed at build time; editing or adding one
-//! triggers a rebuild.
+//! Embeds every file under `clients/web/` except its unit tests
+//! (`clients/web/test/`) into the binary (see `src/server/assets.rs`), so
+//! `cargo run -- serve` serves the browser client with no extra step. Files
+//! are listed at build time; editing or adding one triggers a rebuild.
 
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
-fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+fn walk(dir: &Path, skip: &Path, out: &mut Vec<PathBuf>) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
     };
@@ -17,11 +17,11 @@ fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        if name.starts_with('.') || name == "node_modules" {
+        if name.starts_with('.') || name == "node_modules" || p == skip {
             continue;
         }
         if p.is_dir() {
-            walk(&p, out);
+            walk(&p, skip, out);
         } else {
             out.push(p);
         }
@@ -33,7 +33,8 @@ fn main() {
     let web = root.join("clients").join("web");
     println!("cargo:rerun-if-changed=clients/web");
     let mut files = Vec::new();
-    walk(&web, &mut files);
+    // The client's unit tests run under node (tests/web_client_js.rs); a browser never needs them.
+    walk(&web, &web.join("test"), &mut files);
     let mut code = String::from("/// (URL path, file bytes) of every embedded web asset.\npub static WEB_ASSETS: &[(&str, &[u8])] = &[\n");
     for f in &files {
         println!("cargo:rerun-if-changed={}", f.display());

@@ -18,7 +18,7 @@ use crate::face::FaceModel;
 use crate::pose::{FaceState, Poser};
 use crate::store::{ModelId, META_KEY};
 use axum::extract::{ConnectInfo, Path, Query, Request, State};
-use axum::http::{header, HeaderValue, StatusCode, Uri};
+use axum::http::{header, HeaderMap, HeaderValue, Method, StatusCode, Uri};
 use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
@@ -113,8 +113,14 @@ async fn errors_as_problems(req: Request, next: Next) -> Response {
     Response::from_parts(parts, problem_body)
 }
 
-async fn fallback(State(state): State<Arc<AppState>>, uri: Uri) -> Response {
-    match assets::lookup(uri.path(), state.config.static_dir.as_deref()) {
+async fn fallback(
+    State(state): State<Arc<AppState>>,
+    method: Method,
+    headers: HeaderMap,
+    uri: Uri,
+) -> Response {
+    let cond = assets::Conditional::of(&method, &headers);
+    match assets::lookup(uri.path(), state.config.static_dir.as_deref(), cond) {
         Some(r) => r,
         None => Problem::not_found(format!("no resource at {}", uri.path())).into_response(),
     }
