@@ -5,7 +5,7 @@ use clap::Parser;
 
 fn main() -> std::process::ExitCode {
     let cli = mimic::cli::Cli::parse();
-    mimic::cli::init_tracing(cli.verbose);
+    mimic::cli::init_tracing(&cli);
     match mimic::cli::run(cli) {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {

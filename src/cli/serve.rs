@@ -51,6 +51,10 @@ pub struct ServeArgs {
     /// Tokio worker threads for networking (default: CPU count).
     #[arg(long, env = "MIMIC_IO_THREADS")]
     pub io_threads: Option<usize>,
+    /// Log lines as text or JSON (one object per line). Requests and room
+    /// events are logged at info level: run with `-v` or `RUST_LOG=info`.
+    #[arg(long, env = "MIMIC_LOG_FORMAT", value_enum, default_value_t = super::LogFormat::Text)]
+    pub log_format: super::LogFormat,
 }
 
 impl ServeArgs {

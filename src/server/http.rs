@@ -59,8 +59,28 @@ pub fn router(state: Arc<AppState>) -> Router {
         .with_state(state)
 }
 
+/// Counts every request for `/metrics` and logs it (info level, target
+/// `mimic::server::http`): method, path (without the query), status, latency
+/// in microseconds and the client address. A WebSocket upgrade is logged with
+/// its `101`; the call that follows is logged as room events.
 async fn count_requests(State(state): State<Arc<AppState>>, req: Request, next: Next) -> Response {
+    let started = Instant::now();
+    let method = req.method().clone();
+    let path = req.uri().path().to_owned();
+    let client = req
+        .extensions()
+        .get::<ConnectInfo<SocketAddr>>()
+        .map(|c| c.0.to_string())
+        .unwrap_or_default();
     let resp = next.run(req).await;
+    tracing::info!(
+        method = %method,
+        path = %path,
+        status = resp.status().as_u16(),
+        latency_us = started.elapsed().as_micros() as u64,
+        client = %client,
+        "request"
+    );
     state.metrics.http_requests.fetch_add(1, Ordering::Relaxed);
     if resp.status().is_client_error() || resp.status().is_server_error() {
         state.metrics.http_errors.fetch_add(1, Ordering::Relaxed);

@@ -166,6 +166,7 @@ impl Room {
             .lock()
             .map_err(|_| SessionError::new(ErrorCode::Internal, "room lock poisoned"))?;
         if s.is_some() {
+            tracing::info!(room = %self.name, conn = id, "sender refused: the room has a sender");
             return Err(SessionError::new(
                 ErrorCode::SenderTaken,
                 "this room already has a sender",
@@ -173,6 +174,7 @@ impl Room {
         }
         *s = Some(id);
         drop(s);
+        tracing::info!(room = %self.name, conn = id, "sender claimed the room");
         self.announce_sender(true);
         self.touch();
         Ok(())
@@ -193,6 +195,7 @@ impl Room {
             })
             .unwrap_or(false);
         if freed {
+            tracing::info!(room = %self.name, conn = id, "sender left");
             self.announce_sender(false);
             self.touch();
         }
@@ -333,6 +336,7 @@ impl Rooms {
         ));
         rooms.insert(name.to_owned(), room.clone());
         self.metrics.rooms.fetch_add(1, Ordering::Relaxed);
+        tracing::info!(room = %name, model = %room.model.id, "room opened");
         Ok(room)
     }
 
@@ -350,6 +354,7 @@ impl Rooms {
             Err(_) => Vec::new(),
         };
         for r in &expired {
+            tracing::info!(room = %r.name, "room expired");
             r.close(ErrorCode::Gone, "the room expired");
         }
         self.metrics
@@ -366,6 +371,7 @@ impl Rooms {
             .map(|mut r| r.drain().map(|(_, v)| v).collect())
             .unwrap_or_default();
         for r in &all {
+            tracing::info!(room = %r.name, "room closed: {message}");
             r.close(ErrorCode::Gone, message);
         }
         self.metrics

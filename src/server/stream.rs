@@ -124,6 +124,7 @@ async fn read_message(
 
 /// Sends an error message and a close frame, best effort.
 async fn fail(stream: &mut TcpStream, e: &SessionError, json: bool) {
+    tracing::info!(code = ?e.code, close = e.code.close_code(), "stream closed: {}", e.message);
     if e.code != ErrorCode::Gone || e.message.contains("shutting down") {
         let _ = stream.write_all(&ws_message(&e.to_message(), json)).await;
     }
@@ -216,7 +217,9 @@ async fn connection(state: Arc<AppState>, mut stream: TcpStream, pre: Bytes) {
             let Some(channel) = room.add_receiver(key, conn.clone(), first, delta) else {
                 return;
             };
+            tracing::info!(room = %room.name, conn = id, output = ?output, json, "receiver joined");
             receiver_reader(&channel, json, conn, parser, session).await;
+            tracing::info!(room = %room.name, conn = id, "receiver left");
         }
         (Role::Receiver, None) => {} // rejected by hello validation
     }
