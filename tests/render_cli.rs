@@ -138,7 +138,7 @@ fn bad_arguments_are_refused_with_a_reason() {
     let cases: [(&[&str], &str); 3] = [
         (
             &["--mode", "cubist"],
-            "expected wireframe, flat, gouraud or textured",
+            "[possible values: wireframe, flat, gouraud, textured]",
         ),
         (&["--size", "0x10"], "sides must be 1 to"),
         (

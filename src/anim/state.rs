@@ -26,7 +26,9 @@ use std::str::FromStr;
 /// `θ = iπ/(2(n+1))` for in-between `i` of `n`: with `u = i/(n+1)` the
 /// in-between shows the state of time `t_Bi`, so motion starts slowly and
 /// accelerates into the next key ("also known as acceleration", §6.2.2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum Interpolation {
     /// Thesis eq. 6.4: accelerates into the next key.

@@ -103,3 +103,90 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Build(args) => build::run(args),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    /// Every flag of every (sub)subcommand, as (command path, flag id, help).
+    fn flags(cmd: &clap::Command, path: &str, out: &mut Vec<(String, String, bool)>) {
+        for arg in cmd.get_arguments() {
+            let id = arg.get_id().as_str();
+            if id == "help" || id == "version" {
+                continue;
+            }
+            let has_help = arg
+                .get_help()
+                .is_some_and(|h| !h.to_string().trim().is_empty());
+            out.push((path.to_owned(), id.to_owned(), has_help));
+        }
+        for sub in cmd.get_subcommands() {
+            flags(sub, &format!("{path} {}", sub.get_name()), out);
+        }
+    }
+
+    #[test]
+    fn every_flag_has_help_text() {
+        let mut all = Vec::new();
+        flags(&Cli::command(), "mimic", &mut all);
+        let missing: Vec<_> = all.iter().filter(|f| !f.2).collect();
+        assert!(missing.is_empty(), "flags without help: {missing:?}");
+        assert!(all.len() > 50, "{} flags", all.len());
+    }
+
+    #[test]
+    fn word_flags_list_their_choices_when_refused() {
+        let cases: [(&[&str], &str); 4] = [
+            (
+                &["play", "--anim", "a.fap", "--mode", "cubist"],
+                "[possible values: wireframe, flat, gouraud, textured]",
+            ),
+            (
+                &["play", "--anim", "a.fap", "--interpolation", "cubic"],
+                "[possible values: cosine, ease-in-out, linear]",
+            ),
+            (
+                &["serve", "--log-format", "xml"],
+                "[possible values: text, json]",
+            ),
+            (
+                &["bench", "render", "--mode", "x"],
+                "[possible values: wireframe, flat, gouraud, textured]",
+            ),
+        ];
+        for (args, choices) in cases {
+            let err = Cli::try_parse_from([&["mimic"], args].concat()).unwrap_err();
+            assert_eq!(err.kind(), clap::error::ErrorKind::InvalidValue, "{args:?}");
+            assert!(err.to_string().contains(choices), "{args:?}: {err}");
+        }
+    }
+
+    #[test]
+    fn word_flags_parse_to_their_values() {
+        let cli = Cli::try_parse_from([
+            "mimic",
+            "play",
+            "--anim",
+            "a.fap",
+            "--mode",
+            "flat",
+            "--interpolation",
+            "ease-in-out",
+            "--size",
+            "64x32",
+        ])
+        .unwrap();
+        let Command::Play(p) = cli.command else {
+            panic!("not play")
+        };
+        assert_eq!(p.mode, crate::render::RenderMode::Flat);
+        assert_eq!(p.interpolation, crate::anim::Interpolation::EaseInOut);
+        assert_eq!(p.size, (64, 32));
+        let cli = Cli::try_parse_from(["mimic", "serve", "--log-format", "json"]).unwrap();
+        let Command::Serve(s) = cli.command else {
+            panic!("not serve")
+        };
+        assert_eq!(s.log_format, LogFormat::Json);
+    }
+}

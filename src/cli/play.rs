@@ -31,21 +31,21 @@ pub struct PlayArgs {
     /// Output frame rate (default: the clip's own; 25 for key-frame files).
     #[arg(long)]
     pub fps: Option<f32>,
-    /// Render mode: wireframe, flat, gouraud or textured.
-    #[arg(long, default_value = "gouraud")]
-    pub mode: String,
-    /// Frame size WxH.
-    #[arg(long, default_value = "480x480")]
-    pub size: String,
+    /// Render mode.
+    #[arg(long, value_enum, default_value_t = RenderMode::Gouraud)]
+    pub mode: RenderMode,
+    /// Frame size WxH (16 to 4096 each).
+    #[arg(long, default_value = "480x480", value_parser = parse_size)]
+    pub size: (u32, u32),
     /// DIR/ (numbered PNG frames), FILE.png (animated PNG) or FILE.gif.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Write the per-frame animation states as JSON.
     #[arg(long)]
     pub dump_states: Option<PathBuf>,
-    /// In-betweens of key-frame files: cosine (thesis eq. 6.4), ease-in-out or linear.
-    #[arg(long, default_value = "cosine")]
-    pub interpolation: String,
+    /// In-betweens of key-frame files (cosine is thesis eq. 6.4).
+    #[arg(long, value_enum, default_value_t = Interpolation::Cosine)]
+    pub interpolation: Interpolation,
     /// Stop after this many frames.
     #[arg(long)]
     pub max_frames: Option<u32>,
@@ -61,10 +61,10 @@ enum Sink {
 fn parse_size(s: &str) -> Result<(u32, u32), CliError> {
     let (w, h) = s
         .split_once(['x', 'X'])
-        .ok_or_else(|| format!("--size {s:?}: expected WxH, e.g. 480x480"))?;
+        .ok_or_else(|| format!("{s:?}: expected WxH, e.g. 480x480"))?;
     let (w, h): (u32, u32) = (w.trim().parse()?, h.trim().parse()?);
     if !(16..=4096).contains(&w) || !(16..=4096).contains(&h) {
-        return Err(format!("--size {s:?}: width and height must be 16..=4096").into());
+        return Err(format!("{s:?}: width and height must be 16..=4096").into());
     }
     Ok((w, h))
 }
@@ -203,9 +203,9 @@ pub fn run(args: PlayArgs) -> Result<(), CliError> {
     if args.out.is_none() && args.dump_states.is_none() {
         return Err("nothing to do: give --out and/or --dump-states".into());
     }
-    let scheme: Interpolation = args.interpolation.parse()?;
-    let mode: RenderMode = args.mode.parse().map_err(|e| format!("--mode: {e:?}"))?;
-    let size = parse_size(&args.size)?;
+    let scheme = args.interpolation;
+    let mode = args.mode;
+    let size = args.size;
     let model = crate::face::source::load_model(&args.model)?;
     let keyframe_fps = args.fps.unwrap_or(25.0);
     let clip = load_clip(&args.anim, Some(model.muscles.len()), keyframe_fps, scheme)?;

@@ -37,8 +37,8 @@ pub struct RenderArgs {
     /// Head rotation in degrees: `rx,ry[,rz]`.
     #[arg(long, allow_hyphen_values = true)]
     pub head: Option<String>,
-    /// wireframe | flat | gouraud | textured.
-    #[arg(long, default_value = "gouraud")]
+    /// Render mode.
+    #[arg(long, value_enum, default_value_t = RenderMode::Gouraud)]
     pub mode: RenderMode,
     /// Texture image for the textured mode (PNG/JPEG/WebP).
     #[arg(long)]
@@ -176,8 +176,8 @@ pub struct BenchRenderArgs {
     /// Model: builtin[:base|2k|8k], waters:DIR, FILE.obj or a built DIR/model.json.
     #[arg(long, default_value = "builtin")]
     pub model: String,
-    /// wireframe | flat | gouraud | textured.
-    #[arg(long, default_value = "gouraud")]
+    /// Render mode.
+    #[arg(long, value_enum, default_value_t = RenderMode::Gouraud)]
     pub mode: RenderMode,
     /// Frame size, WIDTHxHEIGHT.
     #[arg(long, default_value = "256x256", value_parser = parse_size)]

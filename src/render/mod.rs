@@ -75,8 +75,9 @@ use raster::Target;
 use std::str::FromStr;
 use std::sync::Arc;
 
-/// The display modes (thesis fig. 6.1, plus flat shading).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+/// The display modes (thesis fig. 6.1, plus flat shading). The command line
+/// takes them by their [`RenderMode::name`]s (clap's `ValueEnum`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
 pub enum RenderMode {
     /// Triangle edges, lit, anti-aliased.
     Wireframe,
