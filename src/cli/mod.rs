@@ -50,19 +50,38 @@ pub enum Command {
     Features(features::FeaturesArgs),
 }
 
-/// Sets up `tracing` output on stderr.
-pub fn init_tracing(verbose: u8) {
-    let default = match verbose {
+/// How log lines are written on stderr.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum LogFormat {
+    /// Human-readable lines (time, level, target, message, fields).
+    #[default]
+    Text,
+    /// One JSON object per line (`timestamp`, `level`, `target`, `fields`), for log collectors.
+    Json,
+}
+
+/// Sets up `tracing` output on stderr for `cli`: its verbosity (`RUST_LOG`
+/// overrides) and, for `mimic serve`, its `--log-format`.
+pub fn init_tracing(cli: &Cli) {
+    let format = match &cli.command {
+        Command::Serve(args) => args.log_format,
+        _ => LogFormat::Text,
+    };
+    let default = match cli.verbose {
         0 => "warn",
         1 => "info",
         _ => "debug",
     };
     let filter = tracing_subscriber::EnvFilter::try_from_default_env()
         .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(default));
-    let _ = tracing_subscriber::fmt()
+    let builder = tracing_subscriber::fmt()
         .with_env_filter(filter)
         .with_writer(std::io::stderr)
-        .try_init();
+        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()));
+    let _ = match format {
+        LogFormat::Text => builder.try_init(),
+        LogFormat::Json => builder.json().try_init(),
+    };
 }
 
 /// Runs one parsed command line.
@@ -82,5 +101,92 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Play(args) => play::run(args),
         Command::Features(args) => features::run(&args),
         Command::Build(args) => build::run(args),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    /// Every flag of every (sub)subcommand, as (command path, flag id, help).
+    fn flags(cmd: &clap::Command, path: &str, out: &mut Vec<(String, String, bool)>) {
+        for arg in cmd.get_arguments() {
+            let id = arg.get_id().as_str();
+            if id == "help" || id == "version" {
+                continue;
+            }
+            let has_help = arg
+                .get_help()
+                .is_some_and(|h| !h.to_string().trim().is_empty());
+            out.push((path.to_owned(), id.to_owned(), has_help));
+        }
+        for sub in cmd.get_subcommands() {
+            flags(sub, &format!("{path} {}", sub.get_name()), out);
+        }
+    }
+
+    #[test]
+    fn every_flag_has_help_text() {
+        let mut all = Vec::new();
+        flags(&Cli::command(), "mimic", &mut all);
+        let missing: Vec<_> = all.iter().filter(|f| !f.2).collect();
+        assert!(missing.is_empty(), "flags without help: {missing:?}");
+        assert!(all.len() > 50, "{} flags", all.len());
+    }
+
+    #[test]
+    fn word_flags_list_their_choices_when_refused() {
+        let cases: [(&[&str], &str); 4] = [
+            (
+                &["play", "--anim", "a.fap", "--mode", "cubist"],
+                "[possible values: wireframe, flat, gouraud, textured]",
+            ),
+            (
+                &["play", "--anim", "a.fap", "--interpolation", "cubic"],
+                "[possible values: cosine, ease-in-out, linear]",
+            ),
+            (
+                &["serve", "--log-format", "xml"],
+                "[possible values: text, json]",
+            ),
+            (
+                &["bench", "render", "--mode", "x"],
+                "[possible values: wireframe, flat, gouraud, textured]",
+            ),
+        ];
+        for (args, choices) in cases {
+            let err = Cli::try_parse_from([&["mimic"], args].concat()).unwrap_err();
+            assert_eq!(err.kind(), clap::error::ErrorKind::InvalidValue, "{args:?}");
+            assert!(err.to_string().contains(choices), "{args:?}: {err}");
+        }
+    }
+
+    #[test]
+    fn word_flags_parse_to_their_values() {
+        let cli = Cli::try_parse_from([
+            "mimic",
+            "play",
+            "--anim",
+            "a.fap",
+            "--mode",
+            "flat",
+            "--interpolation",
+            "ease-in-out",
+            "--size",
+            "64x32",
+        ])
+        .unwrap();
+        let Command::Play(p) = cli.command else {
+            panic!("not play")
+        };
+        assert_eq!(p.mode, crate::render::RenderMode::Flat);
+        assert_eq!(p.interpolation, crate::anim::Interpolation::EaseInOut);
+        assert_eq!(p.size, (64, 32));
+        let cli = Cli::try_parse_from(["mimic", "serve", "--log-format", "json"]).unwrap();
+        let Command::Serve(s) = cli.command else {
+            panic!("not serve")
+        };
+        assert_eq!(s.log_format, LogFormat::Json);
     }
 }
