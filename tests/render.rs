@@ -179,8 +179,7 @@ fn a_face_larger_than_the_frame_or_beside_it_is_clipped_in_every_mode() {
 }
 
 fn view(model: &FaceModel, camera: &Camera, side: u32) -> ViewTransform {
-    let (lo, hi) = model.bounds();
-    ViewTransform::new(camera, Framing::from_bounds(lo, hi), side, side)
+    ViewTransform::new(camera, Framing::for_model(model), side, side)
 }
 
 #[test]

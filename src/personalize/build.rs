@@ -234,10 +234,6 @@ fn texture(
     opts: &BuildOptions,
     progress: &mut dyn FnMut(&str),
 ) -> Result<RgbaImage, TextureError> {
-    progress(match opts.texture {
-        TextureMethod::Thesis => "texturing (thesis: frontal photo)",
-        TextureMethod::Blended => "texturing (frontal + profile, multiresolution blend)",
-    });
     let points = in_model_reading(points, &personalized.warnings);
     let fphoto = Photo {
         image: front,
@@ -252,6 +248,10 @@ fn texture(
     progress("shaping the skull and hair to the photos' outlines");
     let fit = fit_head(&mut personalized.model, fphoto, pphoto, regions)?;
     tracing::debug!(?fit, "head fitted to the silhouettes");
+    progress(match opts.texture {
+        TextureMethod::Thesis => "texturing (thesis: frontal photo)",
+        TextureMethod::Blended => "texturing (frontal + profile, multiresolution blend)",
+    });
     let model = &personalized.model;
     let tex = match opts.texture {
         TextureMethod::Thesis => thesis_texture(model, fphoto, opts.texture_size)?,

@@ -7,6 +7,7 @@
 //! the orbit here is the viewer's position (front, 3/4, side views). This module
 //! does not light or rasterize anything.
 
+use crate::face::{FaceModel, Region};
 use glam::{Mat3, Vec3};
 
 /// How view space is projected onto the image plane.
@@ -39,6 +40,37 @@ impl Framing {
             } else {
                 1.0
             },
+        }
+    }
+}
+
+impl Framing {
+    /// The sphere a model's renders frame: its bounding box; for a complete
+    /// head ([`Region::Head`] vertices), the head from just under the chin up,
+    /// so the face is as large as a mask's and the lower neck is left out.
+    pub fn for_model(model: &FaceModel) -> Framing {
+        let (lo, hi) = model.bounds();
+        if !model.regions.contains(&Region::Head) {
+            return Framing::from_bounds(lo, hi);
+        }
+        let (face_lo, face_hi) = model
+            .positions
+            .iter()
+            .zip(&model.regions)
+            .filter(|(_, r)| **r != Region::Head)
+            .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), (p, _)| {
+                (a.min(p.y), b.max(p.y))
+            });
+        let floor = face_lo + 0.15 * (face_hi - face_lo);
+        let (mut blo, mut bhi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+        for p in model.positions.iter().filter(|p| p.y >= floor) {
+            blo = blo.min(*p);
+            bhi = bhi.max(*p);
+        }
+        if blo.is_finite() && bhi.is_finite() {
+            Framing::from_bounds(blo, bhi)
+        } else {
+            Framing::from_bounds(lo, hi)
         }
     }
 }
@@ -230,6 +262,22 @@ impl ViewTransform {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_head_is_framed_from_under_the_chin_to_its_crown() {
+        use crate::face::generic::{builtin, Lod};
+        let head = builtin(Lod::Base);
+        let f = Framing::for_model(&head);
+        let chin = head.landmark("2.1".parse().unwrap()).unwrap();
+        let (lo, hi) = head.bounds();
+        // The crown is in the sphere, the neck's cut below it is not.
+        assert!(f.center.y + f.radius >= hi.y - 1e-3);
+        assert!(f.center.y - f.radius < chin.y && f.center.y - f.radius > lo.y);
+        // A model without head parts is framed by its bounds.
+        let mut mask = head.clone();
+        mask.regions.fill(Region::Other);
+        assert_eq!(Framing::for_model(&mask), Framing::from_bounds(lo, hi));
+    }
+
     use super::*;
 
     #[test]

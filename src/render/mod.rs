@@ -158,7 +158,8 @@ pub struct RenderOptions {
     pub texture: Option<Arc<Texture>>,
     /// Clear colour (RGBA8).
     pub background: [u8; 4],
-    /// Skip triangles seen from behind instead of lighting their back side.
+    /// Skip triangles seen from behind instead of lighting their back side
+    /// (always done for a complete head, which no view sees from inside).
     pub cull_back_faces: bool,
     /// Draw the eyeballs (shaded modes).
     pub draw_eyes: bool,
@@ -264,6 +265,8 @@ struct ModelCache {
     edges: Vec<[u32; 2]>,
     default_uvs: Vec<Vec2>,
     framing: Option<Framing>,
+    /// A complete head: its back faces are hidden by its front ones.
+    closed_head: bool,
 }
 
 impl ModelCache {
@@ -278,8 +281,8 @@ impl ModelCache {
         self.neutral.clone_from(&model.positions);
         wire::unique_edges(&model.triangles, &mut self.edges);
         texture::default_uvs(&model.positions, &mut self.default_uvs);
-        let (lo, hi) = model.bounds();
-        self.framing = Some(Framing::from_bounds(lo, hi));
+        self.framing = Some(Framing::for_model(model));
+        self.closed_head = model.regions.contains(&crate::face::Region::Head);
     }
 }
 
@@ -378,7 +381,8 @@ impl Renderer {
             height,
         };
         let verts = &self.verts;
-        let (tris, cull) = (&model.triangles[..], opts.cull_back_faces);
+        let cull = opts.cull_back_faces || self.cache.closed_head;
+        let tris = &model.triangles[..];
         match opts.mode {
             RenderMode::Wireframe if opts.hidden_lines => {
                 fill::depth(&mut target, tris, verts, cull)
