@@ -273,3 +273,87 @@ fn range(v: &[f32]) -> (f32, f32) {
             (a.min(*s), b.max(*s))
         })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::face::generic::{builtin, Lod};
+    use image::{Rgba, RgbaImage};
+    use std::collections::BTreeMap;
+
+    const SCALE: f32 = 20.0;
+
+    /// A backdrop with a skin-coloured ellipse of semi-axes `axes` (cm) round
+    /// the model point `centre`, at SCALE pixels a centimetre about (400, 400).
+    fn photo(centre: Vec2, axes: Vec2) -> RgbaImage {
+        RgbaImage::from_fn(800, 800, |x, y| {
+            let m = Vec2::new((x as f32 - 400.0) / SCALE, (400.0 - y as f32) / SCALE);
+            let d = (m - centre) / axes;
+            if d.length_squared() < 1.0 {
+                Rgba([205, 150, 125, 255])
+            } else {
+                Rgba([120, 125, 130, 255])
+            }
+        })
+    }
+
+    fn points(model: &FaceModel, key: impl Fn(Vec3) -> Vec2) -> BTreeMap<FeatureId, Vec2> {
+        model
+            .landmarks
+            .keys()
+            .map(|id| {
+                let k = key(model.landmark(*id).unwrap());
+                (*id, Vec2::new(400.0 + SCALE * k.x, 400.0 - SCALE * k.y))
+            })
+            .collect()
+    }
+
+    /// Fits the built-in head to outlines `grow`× its own size.
+    fn fitted(grow: f32) -> (FaceModel, FaceModel, HeadFit) {
+        let generic = builtin(Lod::Base);
+        let mut model = generic.clone();
+        let front_img = photo(Vec2::new(0.0, -1.0), Vec2::new(7.6, 13.4) * grow);
+        let profile_img = photo(Vec2::new(0.0, -1.0), Vec2::new(10.6, 13.4) * grow);
+        let fp = points(&model, |p| Vec2::new(p.x, p.y));
+        let pp = points(&model, |p| Vec2::new(p.z, p.y));
+        let front = Photo {
+            image: &front_img,
+            points: &fp,
+        };
+        let profile = Photo {
+            image: &profile_img,
+            points: &pp,
+        };
+        let regions = super::super::texture::classify_photos(front, profile);
+        let fit = fit_head(&mut model, front, profile, [&regions[0], &regions[1]]).unwrap();
+        (generic, model, fit)
+    }
+
+    #[test]
+    fn the_skull_follows_the_outlines_and_the_face_stays() {
+        let (generic, big, fit) = fitted(1.12);
+        assert!(fit.moved > 100 && fit.profile_scale.1 > 1.0, "{fit:?}");
+        let (glo, ghi) = generic.bounds();
+        let (lo, hi) = big.bounds();
+        assert!(
+            hi.y > ghi.y + 0.3 && lo.z < glo.z - 0.3,
+            "{ghi} {hi} {glo} {lo}"
+        );
+        for id in ["9.3", "2.1", "3.5", "8.3"] {
+            let id: FeatureId = id.parse().unwrap();
+            assert_eq!(generic.landmark(id), big.landmark(id), "{id}");
+        }
+        let (_, small, _) = fitted(0.9);
+        let (_, shi) = small.bounds();
+        assert!(shi.y < ghi.y - 0.3, "{shi} {ghi}");
+        // Still the exact mirror of itself.
+        let mirror = small.mirror.as_ref().unwrap();
+        for (v, &w) in mirror.iter().enumerate() {
+            let (p, q) = (small.positions[v], small.positions[w as usize]);
+            assert!(
+                (p.x + q.x).abs() < 1e-4 && (p.y - q.y).abs() < 1e-4,
+                "vertex {v}"
+            );
+        }
+    }
+}
