@@ -66,8 +66,7 @@ fn eye_pixels_outside_openings(model: &FaceModel, yaw: f32) -> (usize, usize) {
         background: [255, 0, 255, 255],
         ..RenderOptions::default()
     };
-    let (lo, hi) = model.bounds();
-    let view = ViewTransform::new(&opts.camera, Framing::from_bounds(lo, hi), w, h);
+    let view = ViewTransform::new(&opts.camera, Framing::for_model(model), w, h);
     let f = FeatureId::of;
     let openings: Vec<Vec<Vec2>> = [
         [f(3, 7), f(3, 1), f(3, 11), f(3, 3)],

@@ -132,6 +132,29 @@ impl FaceModel {
         (lo, hi)
     }
 
+    /// Bounding box of the face part: every vertex but a complete head's
+    /// skull and back ([`Region::Head`]); the whole box for a mask.
+    pub fn face_bounds(&self) -> (Vec3, Vec3) {
+        let mut lo = Vec3::splat(f32::INFINITY);
+        let mut hi = Vec3::splat(f32::NEG_INFINITY);
+        for (p, r) in self.positions.iter().zip(&self.regions) {
+            if *r != Region::Head {
+                lo = lo.min(*p);
+                hi = hi.max(*p);
+            }
+        }
+        if lo.is_finite() && hi.is_finite() {
+            (lo, hi)
+        } else {
+            self.bounds()
+        }
+    }
+
+    /// Whether this is a complete head (it has [`Region::Head`] vertices).
+    pub fn is_complete_head(&self) -> bool {
+        self.regions.contains(&Region::Head)
+    }
+
     /// Checks the structural invariants every consumer relies on.
     pub fn validate(&self) -> Result<(), ModelError> {
         let n = self.positions.len();

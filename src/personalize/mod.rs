@@ -32,7 +32,7 @@ pub mod unwrap;
 pub mod views;
 mod warnings;
 
-use crate::face::{FaceModel, FeatureId, Region};
+use crate::face::{FaceModel, FeatureId};
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
@@ -143,20 +143,8 @@ pub fn is_peripheral(id: FeatureId) -> bool {
 /// without the skull and back of a complete head ([`Region::Head`]), so a
 /// head and its face alone are personalised alike.
 pub fn face_height(model: &FaceModel) -> f32 {
-    let (lo, hi) = model
-        .positions
-        .iter()
-        .zip(&model.regions)
-        .filter(|(_, r)| **r != Region::Head)
-        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), (p, _)| {
-            (lo.min(p.y), hi.max(p.y))
-        });
-    if lo.is_finite() && hi.is_finite() {
-        (hi - lo).max(1e-6)
-    } else {
-        let (lo, hi) = model.bounds();
-        (hi.y - lo.y).max(1e-6)
-    }
+    let (lo, hi) = model.face_bounds();
+    (hi.y - lo.y).max(1e-6)
 }
 
 /// The x of the model's midline: mean x of midline feature points, else of the bounds.

@@ -7,7 +7,7 @@
 //! the orbit here is the viewer's position (front, 3/4, side views). This module
 //! does not light or rasterize anything.
 
-use crate::face::{FaceModel, Region};
+use crate::face::FaceModel;
 use glam::{Mat3, Vec3};
 
 /// How view space is projected onto the image plane.
@@ -50,18 +50,11 @@ impl Framing {
     /// so the face is as large as a mask's and the lower neck is left out.
     pub fn for_model(model: &FaceModel) -> Framing {
         let (lo, hi) = model.bounds();
-        if !model.regions.contains(&Region::Head) {
+        if !model.is_complete_head() {
             return Framing::from_bounds(lo, hi);
         }
-        let (face_lo, face_hi) = model
-            .positions
-            .iter()
-            .zip(&model.regions)
-            .filter(|(_, r)| **r != Region::Head)
-            .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), (p, _)| {
-                (a.min(p.y), b.max(p.y))
-            });
-        let floor = face_lo + 0.15 * (face_hi - face_lo);
+        let (face_lo, face_hi) = model.face_bounds();
+        let floor = face_lo.y + 0.15 * (face_hi.y - face_lo.y);
         let (mut blo, mut bhi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
         for p in model.positions.iter().filter(|p| p.y >= floor) {
             blo = blo.min(*p);
@@ -274,7 +267,7 @@ mod tests {
         assert!(f.center.y - f.radius < chin.y && f.center.y - f.radius > lo.y);
         // A model without head parts is framed by its bounds.
         let mut mask = head.clone();
-        mask.regions.fill(Region::Other);
+        mask.regions.fill(crate::face::Region::Other);
         assert_eq!(Framing::for_model(&mask), Framing::from_bounds(lo, hi));
     }
 

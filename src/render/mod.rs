@@ -282,7 +282,7 @@ impl ModelCache {
         wire::unique_edges(&model.triangles, &mut self.edges);
         texture::default_uvs(&model.positions, &mut self.default_uvs);
         self.framing = Some(Framing::for_model(model));
-        self.closed_head = model.regions.contains(&crate::face::Region::Head);
+        self.closed_head = model.is_complete_head();
     }
 }
 
