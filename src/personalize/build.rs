@@ -199,7 +199,7 @@ pub fn build_decoded(
     let profile_photo = DynamicImage::ImageRgb8(profile).into_rgba8();
     let texture = if mirrored {
         let right = image::imageops::flip_horizontal(&profile_photo);
-        texture(
+        fit_to_photos(
             &mut personalized,
             [&front_photo, &right],
             &facing_right,
@@ -207,7 +207,7 @@ pub fn build_decoded(
             progress,
         )?
     } else {
-        texture(
+        fit_to_photos(
             &mut personalized,
             [&front_photo, &profile_photo],
             &points,
@@ -226,8 +226,10 @@ pub fn build_decoded(
     })
 }
 
-/// Makes the texture from the photos and sets the model's texture coordinates.
-fn texture(
+/// The steps that read the photos' pixels once the face is personalised:
+/// classifies both photos, shapes the skull and hair to their outlines, makes
+/// the texture and sets the model's texture coordinates.
+fn fit_to_photos(
     personalized: &mut Personalized,
     [front, profile]: [&RgbaImage; 2],
     points: &ViewFeatures,

@@ -13,7 +13,7 @@
 
 use super::photo_regions::PhotoRegions;
 use super::texture::{fit_view, Affine2, Photo, TextureError};
-use super::unwrap::is_complete_head;
+use crate::face::generic::curve::smoothstep;
 use crate::face::{FaceModel, FeatureId};
 use glam::{Vec2, Vec3};
 
@@ -82,20 +82,16 @@ impl HeadFrame {
     }
 }
 
-fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
-    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
-}
-
-/// Fits the skull and hair of a complete head to both silhouettes; a mask
-/// (or a model without ear and head-top points) is left as it is.
+/// Fits the skull and hair of a complete head ([`FaceModel::is_complete_head`])
+/// to both silhouettes; a mask (or a model without ear and head-top points)
+/// is left as it is.
 pub fn fit_head(
     model: &mut FaceModel,
     front: Photo,
     profile: Photo,
     regions: [&PhotoRegions; 2],
 ) -> Result<HeadFit, TextureError> {
-    let Some(frame) = HeadFrame::of(model).filter(|_| is_complete_head(model)) else {
+    let Some(frame) = HeadFrame::of(model).filter(|_| model.is_complete_head()) else {
         return Ok(HeadFit::default());
     };
     let fmap = fit_view(model, front.points, |p| Vec2::new(p.x, p.y), "frontal")?;

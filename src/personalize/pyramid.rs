@@ -204,9 +204,9 @@ pub fn multiresolution_blend(a: &Plane, b: &Plane, mask: &Plane, levels: usize) 
 /// round it, smoothly, however large it is. Valid texels are kept as they are.
 /// With no valid texel at all the plane is set to mid-grey.
 pub fn fill_from_valid(plane: &mut Plane, valid: &[bool]) {
-    let mut levels: Vec<(Plane, Vec<f32>)> = Vec::new();
     let weights: Vec<f32> = valid.iter().map(|v| if *v { 1.0 } else { 0.0 }).collect();
-    levels.push((plane.clone(), weights));
+    // Push: levels 1, 2, … of validity-weighted means, up to one texel.
+    let mut levels = vec![push_level(plane, &weights)];
     while levels
         .last()
         .is_some_and(|(p, _)| p.width > 1 || p.height > 1)
@@ -214,34 +214,34 @@ pub fn fill_from_valid(plane: &mut Plane, valid: &[bool]) {
         let (p, w) = levels.last().expect("a level");
         levels.push(push_level(p, w));
     }
-    let top = levels.len() - 1;
-    if levels[top].1[0] <= 0.0 {
-        levels[top].0.data[0] = [0.5; 3];
-        levels[top].1[0] = 1.0;
+    if let Some((top, w)) = levels.last_mut().filter(|(_, w)| w[0] <= 0.0) {
+        top.data[0] = [0.5; 3];
+        w[0] = 1.0;
     }
-    for l in (0..top).rev() {
-        let (upper, rest) = levels.split_at_mut(l + 1);
-        let (cur, w) = &mut upper[l];
-        let parent = &rest[0].0;
-        for y in 0..cur.height {
-            for x in 0..cur.width {
-                let i = y * cur.width + x;
-                let wi = w[i].min(1.0);
-                if wi >= 1.0 {
-                    continue;
-                }
-                let from =
-                    parent.bilinear((x as f32 + 0.5) * 0.5 - 0.5, (y as f32 + 0.5) * 0.5 - 0.5);
-                let c = cur.data[i];
-                cur.data[i] = [0, 1, 2].map(|k| c[k] * wi + from[k] * (1.0 - wi));
-                w[i] = 1.0;
+    // Pull: each level's gaps from the (filled) level above, down to the plane.
+    for l in (0..levels.len() - 1).rev() {
+        let (lower, upper) = levels.split_at_mut(l + 1);
+        let (cur, w) = &mut lower[l];
+        pull_level(cur, w, &upper[0].0);
+    }
+    let mut base_weights = weights;
+    pull_level(plane, &mut base_weights, &levels[0].0);
+}
+
+/// Fills the texels of `cur` whose weight is below 1 from `parent` (half
+/// the size), bilinearly, in proportion to the missing weight.
+fn pull_level(cur: &mut Plane, w: &mut [f32], parent: &Plane) {
+    for y in 0..cur.height {
+        for x in 0..cur.width {
+            let i = y * cur.width + x;
+            let wi = w[i].min(1.0);
+            if wi >= 1.0 {
+                continue;
             }
-        }
-    }
-    let filled = &levels[0].0;
-    for (i, ok) in valid.iter().enumerate() {
-        if !ok {
-            plane.data[i] = filled.data[i];
+            let from = parent.bilinear((x as f32 + 0.5) * 0.5 - 0.5, (y as f32 + 0.5) * 0.5 - 0.5);
+            let c = cur.data[i];
+            cur.data[i] = [0, 1, 2].map(|k| c[k] * wi + from[k] * (1.0 - wi));
+            w[i] = 1.0;
         }
     }
 }

@@ -213,8 +213,6 @@ pub fn thesis_texture(
     })
 }
 
-pub use super::unwrap::cylindrical_uvs;
-
 /// Rasterises the mesh into UV space: the surface point under each texel
 /// (`None` where no triangle covers it).
 fn surface_points(model: &FaceModel, uvs: &[Vec2], n: usize) -> Vec<Option<Vec3>> {
@@ -291,12 +289,10 @@ pub fn blended_texture_in(
     let fmap = fit_view(model, front.points, |p| Vec2::new(p.x, p.y), "frontal")?;
     let pmap = fit_view(model, profile.points, |p| Vec2::new(p.z, p.y), "profile")?;
     let (uvs, unwrap) = texture_uvs(model);
-    let cx = super::midline_x(model);
-    let cz = model.bounds().0.z;
     let seam = [FeatureId::of(3, 7), FeatureId::of(3, 8)]
         .iter()
         .filter_map(|id| model.landmark(*id))
-        .map(|p| unwrap.azimuth(p, cx, cz).abs())
+        .map(|p| unwrap.azimuth(p).abs())
         .fold(None, |m: Option<f32>, t| Some(m.map_or(t, |m| m.max(t))))
         .unwrap_or(0.6);
     let points = surface_points(model, &uvs, n);
@@ -305,7 +301,7 @@ pub fn blended_texture_in(
     let (mut fp, mut pp, mut mask) = (Plane::new(n, n), Plane::new(n, n), Plane::new(n, n));
     for (i, p) in points.iter().enumerate() {
         let Some(p) = p else { continue };
-        mask.data[i] = [if unwrap.azimuth(*p, cx, cz).abs() <= seam {
+        mask.data[i] = [if unwrap.azimuth(*p).abs() <= seam {
             1.0
         } else {
             0.0

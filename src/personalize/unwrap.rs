@@ -14,30 +14,28 @@
 use crate::face::FaceModel;
 use glam::{Vec2, Vec3};
 
-/// How a model's surface was unwrapped.
-#[derive(Clone, Debug)]
+/// How a model's surface was unwrapped: what its azimuth is measured about.
+#[derive(Clone, Copy, Debug)]
 pub enum Unwrap {
-    /// Angle about the axis `(midline x, back z)` mapped to u over
-    /// `[theta_min, theta_max]`, height to v.
-    Cylindrical { theta_min: f32, theta_max: f32 },
-    /// Polar about `centre`; `phi_max` is the largest angle from straight up.
-    Polar { centre: Vec3, phi_max: f32 },
+    /// Angle about the vertical axis through `(x, z)` (the midline at the
+    /// back of the mesh) mapped to u, height to v.
+    Cylindrical { x: f32, z: f32 },
+    /// Polar about `centre`.
+    Polar { centre: Vec3 },
 }
 
 /// The unwrap that suits `model` and one texture coordinate per vertex
 /// (origin bottom-left, in [0.02, 0.98]).
 pub fn texture_uvs(model: &FaceModel) -> (Vec<Vec2>, Unwrap) {
-    if is_complete_head(model) {
+    if wraps_round(model) {
         polar_uvs(model)
     } else {
-        let (uvs, theta_min, theta_max) = cylindrical_uvs(model);
-        (
-            uvs,
-            Unwrap::Cylindrical {
-                theta_min,
-                theta_max,
-            },
-        )
+        let uvs = cylindrical_uvs(model);
+        let axis = Unwrap::Cylindrical {
+            x: super::midline_x(model),
+            z: model.bounds().0.z,
+        };
+        (uvs, axis)
     }
 }
 
@@ -53,9 +51,9 @@ fn head_centre(model: &FaceModel) -> Vec3 {
 }
 
 /// Whether the surface goes all round a vertical axis at mid-height (a head,
-/// not a mask): its triangles, sampled inside, reach at least 34 of 36
-/// directions.
-pub fn is_complete_head(model: &FaceModel) -> bool {
+/// not a mask), whatever its region labels: its triangles, sampled inside,
+/// reach at least 34 of 36 directions.
+pub fn wraps_round(model: &FaceModel) -> bool {
     let c = head_centre(model);
     let (lo, hi) = model.bounds();
     let band = 0.25 * (hi.y - lo.y);
@@ -114,13 +112,13 @@ pub fn polar_uvs(model: &FaceModel) -> (Vec<Vec2>, Unwrap) {
         .iter()
         .map(|&(phi, theta)| polar_uv(phi, theta, phi_max))
         .collect();
-    (uvs, Unwrap::Polar { centre, phi_max })
+    (uvs, Unwrap::Polar { centre })
 }
 
 /// The cylindrical unwrap of a mask: per vertex (angle about the vertical
 /// axis through the midline at the back of the mesh, height), normalised to
-/// [0.02, 0.98]; also returns the angle range.
-pub fn cylindrical_uvs(model: &FaceModel) -> (Vec<Vec2>, f32, f32) {
+/// [0.02, 0.98].
+pub fn cylindrical_uvs(model: &FaceModel) -> Vec<Vec2> {
     let (lo, hi) = model.bounds();
     let cx = super::midline_x(model);
     let cz = lo.z;
@@ -135,7 +133,7 @@ pub fn cylindrical_uvs(model: &FaceModel) -> (Vec<Vec2>, f32, f32) {
             (a.min(t), b.max(t))
         });
     let (tr, yr) = ((tmax - tmin).max(1e-6), (hi.y - lo.y).max(1e-6));
-    let uvs = model
+    model
         .positions
         .iter()
         .zip(&theta)
@@ -145,18 +143,16 @@ pub fn cylindrical_uvs(model: &FaceModel) -> (Vec<Vec2>, f32, f32) {
                 0.02 + 0.96 * (p.y - lo.y) / yr,
             )
         })
-        .collect();
-    (uvs, tmin, tmax)
+        .collect()
 }
 
 impl Unwrap {
     /// The azimuth of the surface point `p` as this unwrap measures it
-    /// (0 straight ahead, positive toward the subject's left);
-    /// `mid_x` and `back_z` place a cylindrical unwrap's axis.
-    pub fn azimuth(&self, p: Vec3, mid_x: f32, back_z: f32) -> f32 {
-        match self {
-            Unwrap::Cylindrical { .. } => (p.x - mid_x).atan2((p.z - back_z).max(1e-6)),
-            Unwrap::Polar { centre, .. } => polar_angles(p, *centre).1,
+    /// (0 straight ahead, positive toward the subject's left).
+    pub fn azimuth(&self, p: Vec3) -> f32 {
+        match *self {
+            Unwrap::Cylindrical { x, z } => (p.x - x).atan2((p.z - z).max(1e-6)),
+            Unwrap::Polar { centre } => polar_angles(p, centre).1,
         }
     }
 }
@@ -169,7 +165,7 @@ mod tests {
     #[test]
     fn the_builtin_head_is_unwrapped_polar_without_folding_the_face() {
         for lod in Lod::ALL {
-            assert!(is_complete_head(&builtin(lod)), "{lod}");
+            assert!(wraps_round(&builtin(lod)), "{lod}");
         }
         let m = builtin(Lod::Base);
         let (uvs, unwrap) = texture_uvs(&m);

@@ -11,7 +11,7 @@
 //!
 //! This module only builds the neutral model; posing is `pose`'s job.
 
-mod curve;
+pub(crate) mod curve;
 mod grid;
 mod labels;
 mod muscles;
